@@ -1,0 +1,8 @@
+#pragma once
+// One vector type for the whole core: Eigen's fixed 3-vector (no alignment requirement, so it can
+// sit in std::vector without an aligned allocator).
+#include <Eigen/Core>
+
+namespace liqdem {
+using Vec3 = Eigen::Vector3d;
+}  // namespace liqdem
