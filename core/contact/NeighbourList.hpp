@@ -1,0 +1,48 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/geometry/Domain.hpp"
+#include "core/geometry/ParticleArrays.hpp"
+
+namespace liqdem {
+
+// Verlet half list (each pair once, i < j) built from a cell grid in O(N). A pair is listed when
+// the gap between surfaces is below `skin`; the list stays valid until some particle has moved
+// more than skin / 2 since the build. Each entry carries the contact's tangential spring
+// (Cundall's incremental shear displacement), which survives rebuilds.
+class NeighbourList {
+ public:
+  explicit NeighbourList(double skin);
+
+  double skin() const { return skin_; }
+
+  // Wraps periodic x positions into the domain, bins, lists pairs and carries the shear history
+  // of every pair that stays listed. Throws if a periodic domain is too short for the cut-off.
+  void build(ParticleArrays& particles, const Domain& domain);
+
+  // Largest squared displacement since the last build against the rebuild threshold.
+  bool displacement_exceeds_skin(double max_displacement_squared) const {
+    return max_displacement_squared > 0.25 * skin_ * skin_;
+  }
+  const std::vector<Vec3>& built_positions() const { return built_position_; }
+
+  std::size_t pair_count() const { return neighbour.size(); }
+  std::size_t builds() const { return builds_; }
+
+  // CSR: the partners of particle i are neighbour[first[i] .. first[i+1]), sorted ascending;
+  // image is the periodic x image of the partner (-1, 0, +1), so its position is
+  // position[j] + image * Lx.
+  std::vector<std::uint32_t> first;
+  std::vector<std::uint32_t> neighbour;
+  std::vector<std::int8_t> image;
+  std::vector<Vec3> shear;
+
+ private:
+  double skin_;
+  std::size_t builds_ = 0;
+  std::vector<Vec3> built_position_;
+  std::vector<std::uint32_t> cell_start_, cell_particle_;
+};
+
+}  // namespace liqdem

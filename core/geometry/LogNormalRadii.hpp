@@ -1,0 +1,23 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+namespace liqdem {
+
+// Grain radii: log-normal with the given median and standard deviation of ln r, clipped to
+// [min, max] by redrawing (so the shape inside the clip range is the log-normal's, not a pile-up
+// at the bounds).
+struct LogNormalRadii {
+  double median = 1e-3;  // m
+  double log_std = 0.25; // standard deviation of ln r
+  double min = 0.6e-3;   // m
+  double max = 1.6e-3;   // m
+
+  // Throws std::invalid_argument naming the field when the distribution cannot be drawn.
+  void check() const;
+
+  // n radii from a seeded generator: the same seed gives the same radii, bit for bit.
+  std::vector<double> draw(std::size_t n, std::uint64_t seed) const;
+};
+
+}  // namespace liqdem

@@ -1,0 +1,135 @@
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "core/boundaries/PlaneWall.hpp"
+#include "core/boundaries/RigidGroup.hpp"
+#include "core/contact/ContactLaw.hpp"
+#include "core/contact/NeighbourList.hpp"
+#include "core/geometry/Domain.hpp"
+#include "core/geometry/ParticleArrays.hpp"
+#include "core/integration/StepModel.hpp"
+
+namespace liqdem {
+
+struct SimulationSettings {
+  Vec3 gravity{0.0, 0.0, -9.81};
+  double neighbour_skin = 0;       // m; 0 picks 0.2 x the mean particle diameter
+  double time_step = 0;            // s; 0 picks time_step_safety x the stable limit
+  double time_step_safety = 0.5;   // fraction of the stable limit used by default
+  int threads = 0;                 // 0: OpenMP's default
+};
+
+struct EnergyBudget {
+  double translational = 0;  // 1/2 m v^2
+  double rotational = 0;     // 1/2 I w^2
+  double gravitational = 0;  // -m g . x
+  double elastic = 0;        // 1/2 kn overlap^2 + 1/2 ks |shear|^2 over contacts and walls
+  double total() const { return translational + rotational + gravitational + elastic; }
+};
+
+// The DEM step loop: velocity Verlet over spheres, Cundall contacts between neighbour-listed
+// pairs and with plane walls, rigid groups, and whatever StepModels the scene declared. Parts a
+// scene does not have (walls, groups, water) cost nothing.
+class Simulation {
+ public:
+  Simulation(Domain domain, ParticleArrays particles, const ContactParameters& contact,
+             std::vector<PlaneWall> walls, SimulationSettings settings);
+
+  void add_model(std::unique_ptr<StepModel> model);
+  std::size_t add_group(RigidGroup group);
+  void remove_groups();
+  void remove_walls();
+  void set_contact_parameters(const ContactParameters& contact);
+
+  // Explicit stable limit for the current particles, contacts and models (docs/contact.md).
+  double stable_time_step() const;
+  // Requests a step; 0 restores the default. Refused (std::invalid_argument naming the limit)
+  // when above the stable limit.
+  void set_time_step(double dt);
+  double time_step();
+
+  void step();
+  void run(long long steps);
+
+  double time() const { return time_; }
+  long long steps_done() const { return steps_; }
+  int threads() const { return threads_; }
+
+  ParticleArrays& particles() { return particles_; }
+  const ParticleArrays& particles() const { return particles_; }
+  const Domain& domain() const { return domain_; }
+  std::vector<PlaneWall>& walls() { return walls_; }
+  std::vector<RigidGroup>& groups() { return groups_; }
+  std::vector<std::unique_ptr<StepModel>>& models() { return models_; }
+  const NeighbourList& neighbours() const { return neighbours_; }
+  const ContactLaw& contact_law() const { return contact_; }
+  const Vec3& gravity() const { return settings_.gravity; }
+
+  EnergyBudget energy() const;
+  // Number of touching pairs (overlap > 0) and largest overlap / smaller radius.
+  std::size_t contact_count() const;
+  double max_overlap_ratio() const;
+
+ private:
+  void prepare();
+  void kick_drift();
+  // Contact forces; the shear springs advance by shear_dt x tangential velocity.
+  void add_contact_forces(double shear_dt);
+  void add_pair_forces(double shear_dt);
+  void add_pair_forces_range(std::size_t begin, std::size_t end, Vec3* force, Vec3* torque,
+                             double shear_dt);
+  void add_wall_forces(double shear_dt);
+
+  // Calls f(i, j, overlap, shear) for every touching pair and, with j == kWall, every particle
+  // touching a wall.
+  static constexpr std::size_t kWall = static_cast<std::size_t>(-1);
+  template <class Visit>
+  void for_each_overlap(Visit&& f) const {
+    const ParticleArrays& p = particles_;
+    const NeighbourList& nl = neighbours_;
+    const double L = domain_.length_x();
+    for (std::size_t i = 0; i + 1 < nl.first.size(); ++i) {
+      for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k) {
+        const std::uint32_t j = nl.neighbour[k];
+        Vec3 d = p.position[j] - p.position[i];
+        d.x() += nl.image[k] * L;
+        const double overlap = p.radius[i] + p.radius[j] - d.norm();
+        if (overlap > 0) f(i, std::size_t{j}, overlap, nl.shear[k]);
+      }
+    }
+    for (const PlaneWall& w : walls_) {
+      for (std::size_t i = 0; i < std::min(p.size(), w.shear.size()); ++i) {
+        const double overlap = p.radius[i] - w.distance(p.position[i]);
+        if (overlap > 0) f(i, kWall, overlap, w.shear[i]);
+      }
+    }
+  }
+  void sum_group_forces();
+  void finish_kick();
+  void rebuild_neighbours();
+  // Free components gain a_dt x acceleration; prescribed ones take their value at `time`.
+  void advance_group_velocities(double a_dt, double time);
+
+  Domain domain_;
+  ParticleArrays particles_;
+  ContactLaw contact_;
+  std::vector<PlaneWall> walls_;
+  SimulationSettings settings_;
+  NeighbourList neighbours_;
+  std::vector<RigidGroup> groups_;
+  std::vector<std::unique_ptr<StepModel>> models_;
+
+  int threads_ = 1;
+  bool prepared_ = false;
+  bool forces_current_ = false;  // force/torque hold the forces of the current state
+  double dt_ = 0;
+  double time_ = 0;
+  long long steps_ = 0;
+  std::vector<Vec3> velocity_eval_, angular_eval_;  // predicted end-of-step velocities for dashpots
+  std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
+  std::vector<std::size_t> thread_begin_;  // pair-balanced particle ranges
+  std::vector<Vec3> group_eval_;           // predicted end-of-step group velocities
+};
+
+}  // namespace liqdem
