@@ -45,7 +45,11 @@ ImpactSolution spring_dashpot_impact(double zeta) {
 }
 
 double ContactParameters::damping_ratio_for_restitution(double e) {
-  if (!(e > 0 && e <= 1)) refuse("restitution must lie in (0, 1], got " + std::to_string(e));
+  // Without tension the contact lets go early, so even critical damping rebounds at e^-2.
+  const double e_min = spring_dashpot_impact(1.0 - 1e-12).restitution;
+  if (!(e > e_min && e <= 1))
+    refuse("restitution must lie in (" + std::to_string(e_min) +
+           ", 1] (the no-tension spring-dashpot cannot dissipate more), got " + std::to_string(e));
   // Restitution falls monotonically with zeta on [0, 1): bisect to round-off.
   double lo = 0.0, hi = 1.0 - 1e-12;
   for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {

@@ -222,7 +222,8 @@ void Simulation::add_pair_forces_range(std::size_t begin, std::size_t end, Vec3*
       const double rj = p.radius[j];
       const double rsum = ri + rj;
       const double d2 = d.squaredNorm();
-      if (d2 >= rsum * rsum) {
+      // Touching (zero overlap) counts: an approaching pair feels its dashpot from first contact.
+      if (d2 > rsum * rsum) {
         shear[k].setZero();
         continue;
       }
@@ -322,7 +323,7 @@ void Simulation::add_wall_forces(double shear_dt) {
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : fx, fy, fz)
     for (std::size_t i = 0; i < n; ++i) {
       const double overlap = p.radius[i] - w.distance(p.position[i]);
-      if (overlap <= 0) {
+      if (overlap < 0) {
         w.shear[i].setZero();
         continue;
       }

@@ -1,0 +1,242 @@
+// Many-particle properties: energy conservation, neighbour search against brute force, periodic
+// contacts, reproducibility, the stable time step, rigid groups and radius generation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <utility>
+
+#include "core/geometry/LogNormalRadii.hpp"
+#include "core/integration/Simulation.hpp"
+
+namespace liqdem {
+namespace {
+
+// Non-overlapping spheres on a jittered lattice inside [lo, hi] with random velocities.
+ParticleArrays random_gas(int per_side, const Vec3& lo, const Vec3& hi, double r_max,
+                          double speed, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  LogNormalRadii radii{0.8 * r_max, 0.2, 0.5 * r_max, r_max};
+  const std::vector<double> r = radii.draw(per_side * per_side * per_side, seed);
+  const Vec3 pitch = (hi - lo) / per_side;
+  ParticleArrays p;
+  std::size_t n = 0;
+  for (int a = 0; a < per_side; ++a)
+    for (int b = 0; b < per_side; ++b)
+      for (int c = 0; c < per_side; ++c) {
+        const Vec3 centre = lo + pitch.cwiseProduct(Vec3(a + 0.5, b + 0.5, c + 0.5));
+        const Vec3 room = 0.5 * pitch - Vec3::Constant(r[n]);
+        const Vec3 jitter = room.cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
+        p.add(centre + 0.9 * jitter, r[n], 2650, speed * Vec3(u(rng), u(rng), u(rng)));
+        ++n;
+      }
+  return p;
+}
+
+ContactParameters elastic(double mu) {
+  ContactParameters c;
+  c.source = StiffnessSource::Direct;
+  c.normal_stiffness = 1e4;
+  c.shear_stiffness = 0.8e4;
+  c.damping_ratio = 0;
+  c.friction = mu;
+  c.wall_friction = mu;
+  return c;
+}
+
+std::vector<PlaneWall> box_walls(const Vec3& lo, const Vec3& hi, bool x_walls) {
+  std::vector<PlaneWall> w;
+  if (x_walls) {
+    w.emplace_back("x_lo", lo, Vec3::UnitX());
+    w.emplace_back("x_hi", hi, -Vec3::UnitX());
+  }
+  w.emplace_back("y_lo", lo, Vec3::UnitY());
+  w.emplace_back("y_hi", hi, -Vec3::UnitY());
+  w.emplace_back("z_lo", lo, Vec3::UnitZ());
+  w.emplace_back("z_hi", hi, -Vec3::UnitZ());
+  return w;
+}
+
+// Undamped frictionless collisions conserve energy; velocity Verlet is time-reversible, so each
+// collision's O(dt^2) error has no preferred sign and the total wanders without secular drift.
+// At a quarter of the stable limit (~20 steps per contact of the stiffest pair) the measured
+// excursion over 1e5 steps and ~10^4 collisions is ~5e-5, inside the 1e-4; at half the
+// limit it is ~3e-4, which is why this test fixes the step.
+TEST(Assembly, UndampedFrictionlessEnergyIsConserved) {
+  const Vec3 lo(0, 0, 0), hi(0.02, 0.02, 0.02);
+  SimulationSettings s;
+  s.threads = 1;
+  s.time_step_safety = 0.25;
+  Simulation sim(Domain{lo, hi, false}, random_gas(5, lo, hi, 1.5e-3, 0.3, 7), elastic(0.0),
+                 box_walls(lo, hi, true), s);
+  const double e0 = sim.energy().total();
+  double worst = 0;
+  for (int block = 0; block < 100; ++block) {
+    sim.run(1000);
+    worst = std::max(worst, std::abs(sim.energy().total() - e0) / e0);
+  }
+  EXPECT_LE(worst, 1e-4);
+  EXPECT_GT(sim.neighbours().builds(), 10u) << "particles must have moved and collided";
+}
+
+std::set<std::pair<std::size_t, std::size_t>> brute_force_contacts(const ParticleArrays& p,
+                                                                   const Domain& d) {
+  std::set<std::pair<std::size_t, std::size_t>> pairs;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      Vec3 dx = p.position[j] - p.position[i];
+      dx.x() = d.min_image_dx(dx.x());
+      const double rs = p.radius[i] + p.radius[j];
+      if (dx.squaredNorm() < rs * rs) pairs.insert({i, j});
+    }
+  return pairs;
+}
+
+// A dense periodic cloud is stepped so that lists are rebuilt with particles wrapped across x;
+// the touching pairs the list holds must be exactly the brute-force minimum-image set.
+TEST(Assembly, NeighbourSearchFindsExactlyTheBruteForceContacts) {
+  const Vec3 lo(0, 0, 0), hi(0.012, 0.012, 0.012);
+  Domain d{lo, hi, true};
+  SimulationSettings s;
+  s.gravity = Vec3(0, 0, -9.81);
+  s.threads = 2;
+  ParticleArrays p = random_gas(8, lo, hi, 0.8e-3, 0.5, 3);
+  for (Vec3& v : p.velocity) v.x() += 0.4;  // drift through the periodic face
+  Simulation sim(d, std::move(p), elastic(0.5), box_walls(lo, hi, false), s);
+  for (int round = 0; round < 5; ++round) {
+    sim.run(400);
+    std::set<std::pair<std::size_t, std::size_t>> listed;
+    const NeighbourList& nl = sim.neighbours();
+    const ParticleArrays& q = sim.particles();
+    for (std::size_t i = 0; i < q.size(); ++i)
+      for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k) {
+        const std::size_t j = nl.neighbour[k];
+        Vec3 dx = q.position[j] - q.position[i];
+        dx.x() += nl.image[k] * d.length_x();
+        const double rs = q.radius[i] + q.radius[j];
+        if (dx.squaredNorm() < rs * rs) listed.insert({i, j});
+      }
+    const auto exact = brute_force_contacts(q, d);
+    EXPECT_GT(exact.size(), 15u) << "the cloud must be dense enough to test anything";
+    EXPECT_EQ(listed, exact) << "round " << round;
+  }
+}
+
+// Two spheres straddling the periodic x face touch through it and push each other apart
+// along x, exactly as they would inside the box.
+TEST(Assembly, SpheresTouchAcrossThePeriodicFace) {
+  const double r = 1e-3, L = 0.02;
+  ParticleArrays p;
+  p.add(Vec3(0.2 * r, 0.01, 0.01), r, 2650);
+  p.add(Vec3(L - 1.7 * r, 0.01, 0.01), r, 2650);  // gap through the face: 1.9 r < 2 r
+  SimulationSettings s;
+  s.gravity = Vec3::Zero();
+  s.threads = 1;
+  Simulation sim(Domain{Vec3::Zero(), Vec3::Constant(L), true}, std::move(p), elastic(0.5), {}, s);
+  sim.time_step();  // prepares the run: lists pairs and evaluates the starting forces
+  const ParticleArrays& q = sim.particles();
+  const double expected = 1e4 * 0.1 * r;  // kn x overlap
+  EXPECT_NEAR(q.force[0].x(), expected, 1e-9 * expected);
+  EXPECT_NEAR(q.force[1].x(), -expected, 1e-9 * expected);
+  EXPECT_EQ(sim.contact_count(), 1u);
+  sim.run(2000);
+  EXPECT_GT(sim.particles().velocity[0].x(), 0);
+  EXPECT_LT(sim.particles().velocity[1].x(), 0);
+}
+
+std::vector<Vec3> settle_positions(int threads) {
+  const Vec3 lo(0, 0, 0), hi(0.012, 0.012, 0.03);
+  SimulationSettings s;
+  s.threads = threads;
+  ContactParameters c = elastic(0.5);
+  c.damping_ratio = 0.2;
+  Simulation sim(Domain{lo, hi, true}, random_gas(7, lo, hi, 0.8e-3, 0.1, 11), c,
+                 box_walls(lo, hi, false), s);
+  sim.run(3000);
+  return sim.particles().position;
+}
+
+TEST(Assembly, RunsAreReproducibleBitForBitForAGivenThreadCount) {
+  for (int threads : {1, 2}) EXPECT_EQ(settle_positions(threads), settle_positions(threads));
+}
+
+TEST(Assembly, TimeStepAboveTheStableLimitIsRefusedNamingTheLimit) {
+  const Vec3 lo(0, 0, 0), hi(0.01, 0.01, 0.01);
+  Simulation sim(Domain{lo, hi, false}, random_gas(3, lo, hi, 1e-3, 0.0, 1), elastic(0.5), {},
+                 SimulationSettings{});
+  const double limit = sim.stable_time_step();
+  // The bound: 2 / sqrt((2 x 12 x k_c) / m_min) with k_c = max(kn, 3.5 ks) = 2.8e4 N/m.
+  double m_min = *std::min_element(sim.particles().mass.begin(), sim.particles().mass.end());
+  EXPECT_NEAR(limit, 2.0 / std::sqrt(24 * 2.8e4 / m_min), 1e-12 * limit);
+  EXPECT_DOUBLE_EQ(sim.time_step(), 0.5 * limit);
+  try {
+    sim.set_time_step(1.5 * limit);
+    FAIL() << "a step above the limit must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("exceeds the stable limit"), std::string::npos);
+  }
+  sim.set_time_step(0.9 * limit);
+  EXPECT_DOUBLE_EQ(sim.time_step(), 0.9 * limit);
+}
+
+// A free group falls as one body under gravity (no contacts): z = z0 - g t^2 / 2 for every
+// member, to round-off, while a fixed group does not move and a prescribed one follows its law.
+TEST(Assembly, RigidGroupsMoveAsOneBody) {
+  ParticleArrays p;
+  for (int i = 0; i < 3; ++i) p.add(Vec3(0.01 * i, 0, 0.5), 1e-3, 2650);
+  for (int i = 0; i < 3; ++i) p.add(Vec3(0.01 * i, 0.1, 0.5), 1e-3, 2650);
+  for (int i = 0; i < 3; ++i) p.add(Vec3(0.01 * i, 0.2, 0.5), 1e-3, 2650);
+  SimulationSettings s;
+  s.threads = 1;
+  s.time_step = 1e-6;
+  Simulation sim(Domain{Vec3(-1, -1, -1), Vec3(1, 1, 1), false}, std::move(p), elastic(0.5), {}, s);
+  RigidGroup falling;
+  falling.name = "falling";
+  falling.members = {0, 1, 2};
+  sim.add_group(falling);
+  sim.add_group(RigidGroup::fixed("base", {3, 4, 5}));
+  RigidGroup shaken;
+  shaken.name = "plate";
+  shaken.members = {6, 7, 8};
+  shaken.prescribed_velocity = {[](double t) { return std::cos(100 * t); },
+                                [](double) { return 0.0; }, [](double) { return 0.0; }};
+  sim.add_group(shaken);
+  sim.run(1000);
+  const double t = sim.time();
+  const ParticleArrays& q = sim.particles();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(q.position[i].z(), 0.5 - 0.5 * 9.81 * t * t, 1e-12);
+    EXPECT_EQ(q.position[3 + i], Vec3(0.01 * i, 0.1, 0.5));
+    // Midpoint velocities integrate sin(100 t) / 100 to O(dt^2).
+    EXPECT_NEAR(q.position[6 + i].x(), 0.01 * i + std::sin(100 * t) / 100, 1e-7);
+  }
+}
+
+// Median and log-spread of a large sample against the distribution (standard errors of ~1e-3
+// for 20,000 draws; 1% is several standard errors), the clip range, and seed reproducibility.
+TEST(Assembly, LogNormalRadiiFollowTheirDistribution) {
+  LogNormalRadii radii{1e-3, 0.25, 1e-4, 1e-2};  // clip far out: the sample is nearly untruncated
+  std::vector<double> r = radii.draw(20000, 42);
+  EXPECT_EQ(r, radii.draw(20000, 42));
+  EXPECT_NE(r, radii.draw(20000, 43));
+  std::vector<double> sorted = r;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  EXPECT_NEAR(sorted[sorted.size() / 2] / 1e-3, 1.0, 0.01);
+  double mean = 0, var = 0;
+  for (double x : r) mean += std::log(x);
+  mean /= r.size();
+  for (double x : r) var += (std::log(x) - mean) * (std::log(x) - mean);
+  EXPECT_NEAR(std::sqrt(var / (r.size() - 1)), 0.25, 0.01);
+  LogNormalRadii clipped{1e-3, 0.25, 0.6e-3, 1.6e-3};
+  for (double x : clipped.draw(5000, 1)) {
+    EXPECT_GE(x, 0.6e-3);
+    EXPECT_LE(x, 1.6e-3);
+  }
+  EXPECT_THROW((LogNormalRadii{2e-3, 0.25, 0.6e-3, 1.6e-3}.check()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace liqdem
