@@ -1,1 +1,4 @@
-# benchmarks
+# Benchmarks are programs, not tests: they print particle-steps per second and ratios.
+add_executable(liqdem_packing_bench packing_bench.cpp)
+target_link_libraries(liqdem_packing_bench PRIVATE liqdem_core CLI11::CLI11)
+liqdem_warnings(liqdem_packing_bench)
