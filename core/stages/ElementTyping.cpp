@@ -1,0 +1,41 @@
+#include "core/stages/ElementTyping.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace liqdem {
+
+TypedElements assign_torsion_types(ParticleArrays& p, const TorsionTyping& t) {
+  TypedElements out;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    const double r = p.radius[i];
+    const double reach = r * (1.0 + t.tolerance);
+    ParticleType type = ParticleType::Free;
+    if (x.z() - t.base_z <= reach) type = ParticleType::Base;
+    else if (x.z() > t.plate_level) type = ParticleType::LoadingPlate;
+    else if (x.y() - t.y_lo <= reach) type = ParticleType::SideNegY;
+    else if (t.y_hi - x.y() <= reach) type = ParticleType::SidePosY;
+    p.type[i] = type;
+    const auto idx = static_cast<std::uint32_t>(i);
+    switch (type) {
+      case ParticleType::Base: out.base.push_back(idx); break;
+      case ParticleType::LoadingPlate: out.plate.push_back(idx); break;
+      case ParticleType::SideNegY: out.side_lo.push_back(idx); break;
+      case ParticleType::SidePosY: out.side_hi.push_back(idx); break;
+      case ParticleType::Free: break;
+    }
+  }
+  if (out.base.empty()) throw std::invalid_argument("torsion typing: no element touches the base wall");
+  if (out.plate.empty())
+    throw std::invalid_argument("torsion typing: no element lies above the plate level; lower plate_level");
+  return out;
+}
+
+double bed_height(const ParticleArrays& p, double base_z) {
+  double top = base_z;
+  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].z() + p.radius[i]);
+  return top - base_z;
+}
+
+}  // namespace liqdem
