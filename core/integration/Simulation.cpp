@@ -131,6 +131,21 @@ void Simulation::prepare() {
 
 void Simulation::rebuild_neighbours() {
   neighbours_.build(particles_, domain_);
+  // Per-pair spring and dashpot constants change only with the pair, so they are computed here
+  // rather than in every step's pair loop.
+  const std::size_t pairs = neighbours_.pair_count();
+  pair_kn_.resize(pairs);
+  pair_cn_.resize(pairs);
+  const double two_zeta = 2.0 * contact_.damping_ratio();
+  for (std::size_t i = 0; i + 1 < neighbours_.first.size(); ++i) {
+    for (std::uint32_t k = neighbours_.first[i]; k < neighbours_.first[i + 1]; ++k) {
+      const std::uint32_t j = neighbours_.neighbour[k];
+      const double kn = contact_.normal_stiffness(i, j);
+      const double meff = particles_.mass[i] * particles_.mass[j] / (particles_.mass[i] + particles_.mass[j]);
+      pair_kn_[k] = kn;
+      pair_cn_[k] = two_zeta * std::sqrt(meff * kn);
+    }
+  }
   // Split particles into ranges of equal pair counts so threads share the pair work evenly.
   const std::size_t n = particles_.size();
   const auto& first = neighbours_.first;
@@ -201,8 +216,6 @@ void Simulation::add_pair_forces_range(std::size_t begin, std::size_t end, Vec3*
                                        Vec3* torque, double shear_dt) {
   const ParticleArrays& p = particles_;
   const NeighbourList& nl = neighbours_;
-  const std::vector<double>& s = contact_.half_link_stiffness();
-  const double two_zeta = 2.0 * contact_.damping_ratio();
   const double ratio = contact_.shear_ratio();
   const double sqrt_ratio = std::sqrt(ratio);
   const double mu = contact_.parameters().friction;
@@ -213,7 +226,7 @@ void Simulation::add_pair_forces_range(std::size_t begin, std::size_t end, Vec3*
     const Vec3 xi = p.position[i];
     const Vec3 vi = velocity_eval_[i];
     const Vec3 wi = angular_eval_[i];
-    const double ri = p.radius[i], mi = p.mass[i], si = s[i];
+    const double ri = p.radius[i];
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
     for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k) {
       const std::uint32_t j = nl.neighbour[k];
@@ -230,9 +243,8 @@ void Simulation::add_pair_forces_range(std::size_t begin, std::size_t end, Vec3*
       const double dist = std::sqrt(d2);
       const Vec3 nrm = d / dist;  // from i to j
       const double overlap = rsum - dist;
-      const double kn = si * s[j] / (si + s[j]);
-      const double meff = mi * p.mass[j] / (mi + p.mass[j]);
-      const double cn = two_zeta * std::sqrt(meff * kn);
+      const double kn = pair_kn_[k];
+      const double cn = pair_cn_[k];
       const Vec3 vrel = velocity_eval_[j] - vi - (ri * wi + rj * angular_eval_[j]).cross(nrm);
       const double vn = vrel.dot(nrm);
       const double fn = kn * overlap - cn * vn;

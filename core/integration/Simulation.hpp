@@ -128,6 +128,7 @@ class Simulation {
   long long steps_ = 0;
   std::vector<Vec3> velocity_eval_, angular_eval_;  // predicted end-of-step velocities for dashpots
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
+  std::vector<double> pair_kn_, pair_cn_;  // per neighbour-list entry
   std::vector<std::size_t> thread_begin_;  // pair-balanced particle ranges
   std::vector<Vec3> group_eval_;           // predicted end-of-step group velocities
 };
