@@ -1,0 +1,162 @@
+#include "core/output/Hdf5File.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <thread>
+
+#include "tests/output/ScratchDir.hpp"
+
+namespace liqdem {
+namespace {
+
+using test::same_bits;
+using test::ScratchDir;
+
+std::string error_of(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const Hdf5Error& e) {
+    return e.what();
+  }
+  return "no Hdf5Error";
+}
+
+TEST(Hdf5File, EveryDatasetTypeRoundTripsBitForBit) {
+  ScratchDir dir;
+  const auto file = dir / "types.h5";
+  const std::vector<double> doubles{0.0, -0.0, 1.0 / 3.0, std::numeric_limits<double>::denorm_min(),
+                                    std::numeric_limits<double>::max(),
+                                    std::numeric_limits<double>::quiet_NaN(), -1e-300};
+  const std::vector<std::int32_t> ints{0, -1, std::numeric_limits<std::int32_t>::min(),
+                                       std::numeric_limits<std::int32_t>::max(), 42};
+  const std::vector<std::uint8_t> bytes{0, 1, 2, 3, 4, 255};
+  const std::vector<Vec3> vectors{{1.5, -2.25, 1e-12}, {0.0, -0.0, 7.0}};
+  const std::vector<double> matrix{1, 2, 3, 4, 5, 6, 7, 8};  // 2 x 4
+  const std::vector<std::int32_t> int_matrix{1, -2, 3, -4, 5, -6};  // 3 x 2
+  std::vector<double> big(50000);
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = std::sin(0.001 * static_cast<double>(i));
+  const std::string text = "{\"scene\": {\"name\": \"caf\xc3\xa9\"},\n \"stages\": []}";
+  {
+    Hdf5File out(file, Hdf5File::Access::Create);
+    out.write("/a/doubles", doubles);
+    out.write("/a/ints", ints);
+    out.write("/a/bytes", bytes);
+    out.write("/b/vectors", vectors);
+    out.write<double>("/b/matrix", std::span<const double>(matrix), {2, 4});
+    out.write<std::int32_t>("/b/int_matrix", std::span<const std::int32_t>(int_matrix), {3, 2});
+    out.write("/c/compressed", big, 6);
+    out.write("/c/empty", std::vector<double>{}, 6);
+    out.write_string("/c/text", text);
+    out.set_attribute("/a/doubles", "units", std::string("m"));
+    out.set_attribute("/a", "scale", 2.5);
+    out.set_attribute("/a", "steps", std::int64_t{1} << 40);
+    out.set_attribute("/a", "scale", -0.125);  // replaces the first value
+    out.set_attribute("/", "root_note", std::string());
+  }
+  const Hdf5File in(file, Hdf5File::Access::ReadOnly);
+  EXPECT_TRUE(same_bits(in.read<double>("/a/doubles"), doubles));
+  EXPECT_EQ(in.read<std::int32_t>("/a/ints"), ints);
+  EXPECT_EQ(in.read<std::uint8_t>("/a/bytes"), bytes);
+  EXPECT_TRUE(same_bits(in.read_vec3("/b/vectors"), vectors));
+  EXPECT_EQ(in.dims("/b/matrix"), (std::vector<std::size_t>{2, 4}));
+  EXPECT_EQ(in.read<double>("/b/matrix"), matrix);
+  EXPECT_EQ(in.dims("/b/int_matrix"), (std::vector<std::size_t>{3, 2}));
+  EXPECT_EQ(in.read<std::int32_t>("/b/int_matrix"), int_matrix);
+  EXPECT_TRUE(same_bits(in.read<double>("/c/compressed"), big));
+  EXPECT_EQ(in.dims("/c/empty"), std::vector<std::size_t>{0});
+  EXPECT_TRUE(in.read<double>("/c/empty").empty());
+  EXPECT_EQ(in.read_string("/c/text"), text);
+  EXPECT_EQ(in.attribute_string("/a/doubles", "units"), "m");
+  EXPECT_EQ(in.attribute_double("/a", "scale"), -0.125);
+  EXPECT_EQ(in.attribute_int("/a", "steps"), std::int64_t{1} << 40);
+  EXPECT_EQ(in.attribute_string("/", "root_note"), "");
+  EXPECT_EQ(in.attribute_names("/a"), (std::vector<std::string>{"scale", "steps"}));
+  EXPECT_EQ(in.children("/a"), (std::vector<std::string>{"bytes", "doubles", "ints"}));
+  EXPECT_TRUE(in.holds<std::uint8_t>("/a/bytes"));
+  EXPECT_FALSE(in.holds<std::int32_t>("/a/bytes"));
+  EXPECT_TRUE(in.is_group("/b"));
+  EXPECT_FALSE(in.is_group("/b/vectors"));
+  EXPECT_TRUE(in.exists("/b/vectors"));
+  EXPECT_FALSE(in.exists("/b/nothing/deeper"));
+  // Deflate must actually have shrunk the smooth 50,000-value series below its raw 400 kB.
+  EXPECT_LT(std::filesystem::file_size(file), 8 * big.size());
+}
+
+TEST(Hdf5File, AppendsTimeSeriesInChunksAcrossReopening) {
+  ScratchDir dir;
+  const auto file = dir / "series.h5";
+  std::vector<double> expected_1d;
+  std::vector<std::int32_t> expected_rows;
+  {
+    Hdf5File out(file, Hdf5File::Access::Create);
+    out.create_extendible<double>("/s/time", {0, 4, 0});
+    out.create_extendible<std::int32_t>("/s/rows", {3, 2, 5});
+    for (const std::size_t count : {3, 5, 0, 7}) {  // crosses chunk edges of 4 (1-D) and 2 rows
+      std::vector<double> piece;
+      for (std::size_t i = 0; i < count; ++i)
+        piece.push_back(0.1 * static_cast<double>(expected_1d.size() + i));
+      out.append<double>("/s/time", piece);
+      expected_1d.insert(expected_1d.end(), piece.begin(), piece.end());
+      std::vector<std::int32_t> rows;
+      for (std::size_t i = 0; i < 3 * count; ++i)
+        rows.push_back(static_cast<std::int32_t>(expected_rows.size() + i) * -7);
+      out.append<std::int32_t>("/s/rows", rows);
+      expected_rows.insert(expected_rows.end(), rows.begin(), rows.end());
+    }
+    EXPECT_THROW(out.append<std::int32_t>("/s/rows", std::vector<std::int32_t>{1, 2}),
+                 std::invalid_argument);
+  }
+  {
+    Hdf5File more(file, Hdf5File::Access::ReadWrite);
+    more.append<double>("/s/time", std::vector<double>{99.0});
+    expected_1d.push_back(99.0);
+  }
+  const Hdf5File in(file, Hdf5File::Access::ReadOnly);
+  EXPECT_TRUE(same_bits(in.read<double>("/s/time"), expected_1d));
+  EXPECT_EQ(in.dims("/s/rows"), (std::vector<std::size_t>{15, 3}));
+  EXPECT_EQ(in.read<std::int32_t>("/s/rows"), expected_rows);
+  EXPECT_NE(error_of([&] { (void)in.read<double>("/s/rows"); }).find("holds int32"),
+            std::string::npos);
+}
+
+TEST(Hdf5File, ErrorsNameTheFileAndTheObjectAndPrintNothing) {
+  ScratchDir dir;
+  const auto file = dir / "errors.h5";
+  const std::string name = file.string();
+  {
+    Hdf5File out(file, Hdf5File::Access::Create);
+    out.write("/series/energy/time", std::vector<double>{1, 2});
+  }
+  Hdf5File f(file, Hdf5File::Access::ReadWrite);
+  testing::internal::CaptureStderr();
+  const std::string missing = error_of([&] { (void)f.read<double>("/series/energy/value"); });
+  const std::string duplicate = error_of([&] { f.write("/series/energy/time", std::vector<double>{}); });
+  const std::string wrong_type = error_of([&] { (void)f.read<std::uint8_t>("/series/energy/time"); });
+  const std::string not_vectors = error_of([&] { (void)f.read_vec3("/series/energy/time"); });
+  const std::string no_attribute = error_of([&] { (void)f.attribute_double("/series", "dt"); });
+  const std::string no_file = error_of([&] { Hdf5File(dir / "absent.h5", Hdf5File::Access::ReadOnly); });
+  std::ofstream(dir / "text.h5") << "not an HDF5 file\n";
+  const std::string not_hdf5 = error_of([&] { Hdf5File(dir / "text.h5", Hdf5File::Access::ReadOnly); });
+  std::string on_thread;
+  std::thread([&] { on_thread = error_of([&] { (void)f.dims("/on/another/thread"); }); }).join();
+  const std::string printed = testing::internal::GetCapturedStderr();
+
+  for (const auto& message : {missing, duplicate, wrong_type, not_vectors, no_attribute, on_thread})
+    EXPECT_NE(message.find(name), std::string::npos) << message;
+  EXPECT_NE(missing.find("'/series/energy/value'"), std::string::npos) << missing;
+  EXPECT_NE(duplicate.find("'/series/energy/time'"), std::string::npos) << duplicate;
+  EXPECT_NE(duplicate.find("already exists"), std::string::npos) << duplicate;
+  EXPECT_NE(wrong_type.find("holds float64"), std::string::npos) << wrong_type;
+  EXPECT_NE(not_vectors.find("(2)"), std::string::npos) << not_vectors;
+  EXPECT_NE(no_attribute.find("'/series@dt'"), std::string::npos) << no_attribute;
+  EXPECT_NE(no_file.find((dir / "absent.h5").string()), std::string::npos) << no_file;
+  EXPECT_NE(not_hdf5.find((dir / "text.h5").string()), std::string::npos) << not_hdf5;
+  EXPECT_NE(on_thread.find("'/on/another/thread'"), std::string::npos) << on_thread;
+  EXPECT_EQ(printed, "") << "HDF5 printed its error stack";
+}
+
+}  // namespace
+}  // namespace liqdem
