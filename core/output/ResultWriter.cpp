@@ -19,9 +19,10 @@ struct ResultWriter::SeriesBuffer {
 namespace {
 
 void check_name(const std::string& what, const std::string& name) {
-  if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+  // '/' would nest groups; ',' separates the names in a series' "columns" attribute.
+  if (name.empty() || name.find_first_of("/,") != std::string::npos || name == "." || name == "..")
     throw std::invalid_argument(what + " name '" + name +
-                                "' must be non-empty and must not contain '/'");
+                                "' must be non-empty and must not contain '/' or ','");
 }
 
 std::vector<std::uint8_t> type_codes(const std::vector<ParticleType>& types) {

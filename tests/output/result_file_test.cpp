@@ -64,6 +64,8 @@ TEST(ResultFile, SeriesAppendedInChunksReadBack) {
     EXPECT_THROW(out.append_series("nothing", 1.0, std::vector<double>{1.0}), std::invalid_argument);
     EXPECT_THROW(out.declare_series("plate", {{"x", "m"}}), std::invalid_argument);
     EXPECT_THROW(out.declare_series("bad", {{"time", "s"}}), std::invalid_argument);
+    EXPECT_THROW(out.declare_series("bad", {{"a,b", "m"}}), std::invalid_argument);
+    EXPECT_THROW(out.declare_series("a/b", {{"x", "m"}}), std::invalid_argument);
     out.close();
   }
   const ResultReader in(file);
