@@ -1,14 +1,26 @@
 #!/usr/bin/env bash
 # Installs the Debian packages liqdem builds, tests and plots with; installs only what is missing,
 # so it is cheap to run before every build. Needs root (apt-get).
+#   --peers  also the peer DEM codes bench/peers/run_peers.sh compares against (not by default:
+#            they are large and only the benchmark needs them)
 set -euo pipefail
+with_peers=0
+for arg in "$@"; do
+  case $arg in
+    --peers) with_peers=1 ;;
+    *) echo "install-deps: unknown option '$arg' (known: --peers)" >&2; exit 2 ;;
+  esac
+done
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libhdf5-dev hdf5-tools libsqlite3-dev
   libcpp-httplib-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox
+  gnuplot-nox libxml2-utils
 )
+if ((with_peers)); then
+  packages+=(liggghts lammps openmpi-bin python3-numpy python3-scipy time)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

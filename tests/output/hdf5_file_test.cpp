@@ -73,6 +73,8 @@ TEST(Hdf5File, EveryDatasetTypeRoundTripsBitForBit) {
   EXPECT_EQ(in.attribute_double("/a", "scale"), -0.125);
   EXPECT_EQ(in.attribute_int("/a", "steps"), std::int64_t{1} << 40);
   EXPECT_EQ(in.attribute_string("/", "root_note"), "");
+  EXPECT_TRUE(in.has_attribute("/a", "scale"));
+  EXPECT_FALSE(in.has_attribute("/a", "offset"));
   EXPECT_EQ(in.attribute_names("/a"), (std::vector<std::string>{"scale", "steps"}));
   EXPECT_EQ(in.children("/a"), (std::vector<std::string>{"bytes", "doubles", "ints"}));
   EXPECT_TRUE(in.holds<std::uint8_t>("/a/bytes"));

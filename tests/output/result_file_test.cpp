@@ -77,6 +77,7 @@ TEST(ResultFile, SeriesAppendedInChunksReadBack) {
   EXPECT_EQ(plate.columns[0].name, "shear_stress");
   EXPECT_EQ(plate.columns[0].units, "Pa");
   EXPECT_EQ(plate.columns[1].name, "ru");
+  EXPECT_EQ(in.cell_series_names(), std::vector<std::string>{"pore_pressure"});
   const auto cells = in.cell_series("pore_pressure");
   EXPECT_EQ(cells.cells, (std::vector<CellIndex>{{4, 4, 2}, {2, 4, 5}}));
   EXPECT_EQ(cells.units, "Pa");
