@@ -2,6 +2,7 @@
 
 #include <set>
 #include <stdexcept>
+#include <type_traits>
 
 #include "core/output/ResultLayout.hpp"
 
@@ -24,6 +25,9 @@ void check_name(const std::string& what, const std::string& name) {
     throw std::invalid_argument(what + " name '" + name +
                                 "' must be non-empty and must not contain '/' or ','");
 }
+
+static_assert(std::is_same_v<std::underlying_type_t<ParticleType>, std::uint8_t>,
+              "type datasets store ParticleType codes as uint8");
 
 std::vector<std::uint8_t> type_codes(const std::vector<ParticleType>& types) {
   return {reinterpret_cast<const std::uint8_t*>(types.data()),
