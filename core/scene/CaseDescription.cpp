@@ -1,0 +1,78 @@
+#include "core/scene/CaseDescription.hpp"
+
+#include "core/scene/CaseParsing.hpp"
+
+namespace liqdem {
+
+using namespace case_json;
+
+namespace {
+
+std::string summarize(const std::vector<CaseError>& errors) {
+  std::string out = "invalid case (" + std::to_string(errors.size()) +
+                    (errors.size() == 1 ? " error)" : " errors)");
+  for (const CaseError& e : errors) out += "\n  " + (e.path.empty() ? "/" : e.path) + ": " + e.message;
+  return out;
+}
+
+std::optional<StartFrom> parse_start_from(const json& v, const std::string& path,
+                                          CaseErrors& errors) {
+  ObjectReader r(v, path, "start_from", errors);
+  const auto result = r.string("result", Need::Optional, "");
+  const auto job = r.string("job", Need::Optional, "");
+  if (!r.is_object()) return std::nullopt;
+  if (r.has("result") == r.has("job")) {
+    r.error_here("give exactly one of result (path of an HDF5 result file) or job (a job id)");
+    return std::nullopt;
+  }
+  if (result) {
+    if (result->empty()) r.error("result", "expected the path of an HDF5 result file, got \"\"");
+    else return ResultFileStart{*result};
+  }
+  if (job) {
+    if (job->empty()) r.error("job", "expected a job id, got \"\"");
+    else return JobStart{*job};
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+CaseInvalid::CaseInvalid(std::vector<CaseError> errors)
+    : std::invalid_argument(summarize(errors)), errors_(std::move(errors)) {}
+
+CaseDescription parse_case(const nlohmann::json& case_json, const CaseLimits& limits) {
+  CaseErrors errors;
+  CaseDescription c;
+  {
+    ObjectReader r(case_json, "", "case", errors);
+    c.format_version = static_cast<int>(
+        r.integer("format_version", 1, 1, Need::Optional, "").value_or(1));
+    c.name = r.string("name", Need::Optional, "").value_or("");
+    c.description = r.string("description", Need::Optional, "").value_or("");
+    const json* start = r.take("start_from");
+    if (start) c.start_from = parse_start_from(*start, r.path_of("start_from"), errors);
+    case_parsing::SceneFacts facts;
+    if (const json* scene = r.take("scene", Need::Required, "the scene (an object)"))
+      c.scene = case_parsing::parse_scene(*scene, r.path_of("scene"), start != nullptr, limits,
+                                          errors, facts);
+    if (const json* stages = r.take("stages", Need::Required, "the list of stages"))
+      c.stages = case_parsing::parse_stages(*stages, r.path_of("stages"), c.scene, facts,
+                                            start != nullptr, errors);
+  }
+  if (errors.size() > 0) throw CaseInvalid(std::move(errors.list()));
+  return c;
+}
+
+std::optional<WaterSpec> stage_water(const CaseDescription& c, const StageSpec& stage) {
+  if (!c.scene.water) return std::nullopt;
+  WaterSpec w = *c.scene.water;
+  const StageWater& o = stage.water;
+  if (o.unit_weight) w.unit_weight = *o.unit_weight;
+  if (o.bulk_modulus) w.bulk_modulus = *o.bulk_modulus;
+  if (o.permeability) w.permeability = *o.permeability;
+  if (o.drained_faces) w.drained_faces = *o.drained_faces;
+  return w;
+}
+
+}  // namespace liqdem

@@ -1,0 +1,287 @@
+#pragma once
+// The typed form of a JSON case (docs/case-format.md, schema/case.schema.json). parse_case checks
+// every field and every cross-field rule and returns this, so the runner never reads raw JSON
+// and never meets a value the format does not allow.
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/contact/ContactLaw.hpp"
+#include "core/geometry/Domain.hpp"
+#include "core/geometry/LogNormalRadii.hpp"
+#include "core/geometry/Vec3.hpp"
+#include "core/scene/CaseRun.hpp"
+
+namespace liqdem {
+
+// Cell index [ix, iy, iz], 0-based along x, y, z (z up). The paper's 1-based cell (j, k, l) is
+// [j - 1, k - 1, l - 1]; its injection cell (4, 4, 2) is [3, 3, 1].
+using CellIndex = std::array<int, 3>;
+
+// A face of the domain box. Base is z = lo (gravity points at it), Top is z = hi.
+enum class DomainFace { XLo, XHi, YLo, YHi, Base, Top };
+
+struct CellGrid {
+  double cell_size = 0.0;      // m, edge of a cubic cell
+  std::array<int, 3> counts{}; // cells along x, y, z
+  bool contains(const CellIndex& c) const {
+    for (int a = 0; a < 3; ++a)
+      if (c[a] < 0 || c[a] >= counts[a]) return false;
+    return true;
+  }
+};
+
+struct DomainSpec {
+  Domain box;                    // lo = 0, hi = size
+  std::optional<CellGrid> cells; // absent: the case needs no cell grid (dry, no cell records)
+};
+
+// Elements on the corners of a 3-D lattice (the paper's initial grid).
+struct LatticeSpec {
+  std::array<int, 3> counts{}; // elements along x, y, z
+  Vec3 spacing = Vec3::Zero(); // m, between neighbouring corners
+  Vec3 origin = Vec3::Zero();  // m, centre of the first element
+  double jitter = 0.0;         // each corner moved by up to +- jitter x spacing per axis
+  std::int64_t count() const {
+    return std::int64_t{counts[0]} * counts[1] * counts[2];
+  }
+};
+
+struct ParticleGeneration {
+  LatticeSpec lattice;
+  LogNormalRadii radius;
+  std::uint64_t seed = 1;
+};
+
+struct ParticleSpec {
+  double density = 0.0;                         // kg/m^3, grain density
+  std::optional<ParticleGeneration> generation; // absent when the case starts from a result
+};
+
+enum class WaterUpdate { Explicit, Implicit };
+enum class SeepageForce { Consistent, Paper };
+
+struct InflowRate {
+  double value = 0.0;  // m^3/s of water into the cell
+};
+struct PrescribedPressure {
+  double value = 0.0;  // Pa, excess pore pressure held in the cell
+};
+
+struct CellSource {
+  CellIndex cell{};
+  std::variant<InflowRate, PrescribedPressure> drive;
+  double start_time = 0.0;                                     // s
+  double end_time = std::numeric_limits<double>::infinity();  // s
+};
+
+struct WaterSpec {
+  double unit_weight = 9810.0;  // N/m^3, gamma_w
+  double bulk_modulus = 2.2e9;  // Pa, Ew
+  double permeability = 0.0;    // m/s, Darcy's k (required)
+  WaterUpdate update = WaterUpdate::Implicit;
+  SeepageForce seepage_force = SeepageForce::Consistent;
+  std::vector<DomainFace> drained_faces;  // P = 0 there; every other face is impermeable
+  std::vector<CellSource> sources;        // times from the start of the case's first stage
+  std::vector<CellIndex> record_cells;    // cells of a stage's cell_series unless it lists its own
+};
+
+struct WallSpec {
+  std::string name;                // the face name, or "wall_<index>" for a general plane
+  std::optional<DomainFace> face;  // set for a named domain face
+  Vec3 point = Vec3::Zero();       // m
+  Vec3 normal = Vec3::UnitZ();     // unit, pointing into the domain
+};
+
+struct TimeStepSpec {
+  std::optional<double> value;  // s; refused by the run when above the stable limit
+  double safety_factor = 0.5;   // used when value is absent: dt = safety_factor x stable limit
+};
+
+struct SceneSpec {
+  DomainSpec domain;
+  ParticleSpec particles;
+  ContactParameters contact;             // stiffness, damping ratio (restitution converted), friction
+  std::optional<double> neighbour_skin;  // m; absent: the engine's 0.2 x mean diameter
+  std::optional<WaterSpec> water;        // absent: a dry case, no water grid is built
+  std::vector<WallSpec> walls;
+  Vec3 gravity{0.0, 0.0, -9.81};         // m/s^2
+  TimeStepSpec time_step;
+  int threads = 0;                       // 0: OpenMP's default; RunOptions::threads overrides
+};
+
+enum class StageType { Packing, TorsionShear, Boiling, Hold };
+
+// Settled: kinetic energy / sum(m |g| 2 r) below kinetic_energy_ratio at two consecutive checks
+// check_interval apart, both after min_time.
+struct SettlingCriterion {
+  double kinetic_energy_ratio = 1e-5;
+  double check_interval = 0.01;  // s
+  double min_time = 0.0;         // s
+};
+
+struct EndCondition {
+  double time = 0.0;                        // s, longest the stage runs (torsion: its loading)
+  std::optional<SettlingCriterion> settling;
+};
+
+// A stage's replacements for the scene's water parameters; absent fields keep the scene's.
+struct StageWater {
+  std::optional<double> unit_weight;
+  std::optional<double> bulk_modulus;
+  std::optional<double> permeability;
+  std::optional<std::vector<DomainFace>> drained_faces;
+};
+
+enum class Series {
+  KineticEnergy,          // J
+  BedHeight,              // m, top of the highest particle above the base
+  Porosity,               // -, particle volume over the bed volume, subtracted from 1
+  PlatePosition,          // m, x and z of the loading plate's centroid (Fig. 5a)
+  ShearDisplacement,      // m, imposed plate displacement along x (Fig. 5b)
+  ShearStrain,            // -, plate displacement / plate height above the base
+  ShearStress,            // Pa, x force on the plate / plate area (Fig. 5d, e)
+  PorePressureRatio,      // -, ru (Fig. 5c)
+  EffectiveNormalStress,  // Pa (Fig. 5f)
+};
+enum class CellSeries {
+  ExcessPorePressure,  // Pa (Fig. 3a, 7a)
+  VoidRatio,           // - (Fig. 3b, 7b)
+};
+
+struct SnapshotSpec {
+  std::vector<double> times;     // s from the stage start, increasing; or
+  std::optional<double> interval;  // s between snapshots
+  std::vector<CellIndex> cells;  // empty: every particle; else those whose centres lie in these
+                                 // cells at the stage start (Fig. 7c)
+};
+
+struct RecordSpec {
+  double interval = 1e-3;              // s between samples of series and cell series
+  std::vector<Series> series;
+  std::vector<CellSeries> cell_series;
+  std::vector<CellIndex> cells;        // resolved: the stage's own or the water's record_cells
+  std::optional<SnapshotSpec> snapshots;
+};
+
+struct PorosityRange {
+  double min = 0.0;
+  double max = 1.0;
+};
+
+struct PackingLoading {
+  std::optional<double> friction;              // particle friction while packing
+  std::optional<PorosityRange> expected_porosity;  // the run fails when the packed bed is outside
+};
+
+struct StrainControl {
+  double amplitude = 0.0;  // single-amplitude shear strain
+};
+struct StressControl {
+  double cyclic_stress_ratio = 0.0;  // shear stress amplitude / vertical_stress
+};
+
+struct CyclicControl {
+  std::variant<StrainControl, StressControl> mode;
+  double frequency = 0.0;  // Hz
+  int cycles = 0;
+};
+
+enum class Drainage { Undrained, ConstantVolume };
+
+struct LiquefactionCriteria {
+  double pore_pressure_ratio = 0.95;     // ru at or above this
+  double double_amplitude_strain = 0.05; // or peak-to-peak shear strain in one cycle at or above
+  bool stop = false;                     // end the stage at liquefaction
+};
+
+struct TorsionShearLoading {
+  double vertical_stress = 0.0;     // Pa, carried by the loading plate (type 2)
+  double confining_pressure = 0.0;  // Pa, Pc; Fc = Pc pi r^2 on types 3 and 4
+  double plate_level = 0.85;        // plate: centres above plate_level x packed height
+  double touch_tolerance = 0.1;     // touching a wall: gap <= touch_tolerance x radius
+  double consolidation_time = 0.0;  // s under the stresses before the cycles start
+  CyclicControl control;
+  Drainage drainage = Drainage::Undrained;
+  LiquefactionCriteria liquefaction;
+};
+
+struct BoilingLoading {
+  CellSource source;  // times from the stage start
+};
+
+struct HoldLoading {};
+
+using StageLoading = std::variant<PackingLoading, TorsionShearLoading, BoilingLoading, HoldLoading>;
+
+struct StageSpec {
+  std::string name;
+  StageLoading loading;
+  StageWater water;
+  EndCondition end;
+  RecordSpec records;
+  StageType type() const { return static_cast<StageType>(loading.index()); }
+};
+
+struct ResultFileStart {
+  std::string path;  // HDF5 result whose final state seeds the case
+};
+struct JobStart {
+  std::string job_id;  // the daemon resolves it to that job's result file
+};
+using StartFrom = std::variant<ResultFileStart, JobStart>;
+
+struct CaseDescription {
+  int format_version = 1;
+  std::string name;
+  std::string description;
+  SceneSpec scene;
+  std::optional<StartFrom> start_from;
+  std::vector<StageSpec> stages;
+};
+
+// Every error found in a case, each with its JSON pointer and what was expected there.
+class CaseInvalid : public std::invalid_argument {
+ public:
+  explicit CaseInvalid(std::vector<CaseError> errors);
+  const std::vector<CaseError>& errors() const { return errors_; }
+
+ private:
+  std::vector<CaseError> errors_;
+};
+
+// Checks the whole case and returns its typed form; throws CaseInvalid with all errors.
+CaseDescription parse_case(const nlohmann::json& case_json, const CaseLimits& limits = {});
+
+// The scene's water with the stage's replacements applied; nullopt for a dry case.
+std::optional<WaterSpec> stage_water(const CaseDescription& c, const StageSpec& stage);
+
+// Names used in the JSON for the enumerations above.
+std::string_view face_name(DomainFace f);
+std::string_view stage_type_name(StageType t);
+std::string_view series_name(Series s);
+std::string_view cell_series_name(CellSeries s);
+
+// The format's vocabulary, for the schema cross-check and for tools: each object kind (a
+// "$defs" entry of schema/case.schema.json) with the keys it accepts, and each enumeration
+// with its values. The parser rejects every key not listed for its object.
+struct CaseObjectKind {
+  std::string_view name;
+  std::vector<std::string_view> keys;
+};
+struct CaseEnumeration {
+  std::string_view name;
+  std::vector<std::string_view> values;
+};
+const std::vector<CaseObjectKind>& case_object_kinds();
+const std::vector<CaseEnumeration>& case_enumerations();
+
+}  // namespace liqdem

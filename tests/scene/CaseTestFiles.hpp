@@ -1,0 +1,35 @@
+#pragma once
+// The case files the scene tests read: the shipped examples and the reduced test variants.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace liqdem::test {
+
+inline std::filesystem::path source_dir() { return LIQDEM_SOURCE_DIR; }
+
+inline nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  if (!in) throw std::runtime_error("cannot open " + p.string());
+  return nlohmann::json::parse(in);
+}
+
+inline std::vector<std::filesystem::path> json_files(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+inline std::vector<std::filesystem::path> all_case_files() {
+  auto files = json_files(source_dir() / "examples");
+  auto data = json_files(source_dir() / "tests/scene/data");
+  files.insert(files.end(), data.begin(), data.end());
+  return files;
+}
+
+}  // namespace liqdem::test
