@@ -41,8 +41,9 @@ std::optional<StartFrom> parse_start_from(const json& v, const std::string& path
 CaseInvalid::CaseInvalid(std::vector<CaseError> errors)
     : std::invalid_argument(summarize(errors)), errors_(std::move(errors)) {}
 
-CaseDescription parse_case(const nlohmann::json& case_json, const CaseLimits& limits) {
-  CaseErrors errors;
+namespace case_parsing {
+CaseDescription parse_case_into(const json& case_json, const CaseLimits& limits,
+                                CaseErrors& errors) {
   CaseDescription c;
   {
     ObjectReader r(case_json, "", "case", errors);
@@ -60,6 +61,13 @@ CaseDescription parse_case(const nlohmann::json& case_json, const CaseLimits& li
       c.stages = case_parsing::parse_stages(*stages, r.path_of("stages"), c.scene, facts,
                                             start != nullptr, errors);
   }
+  return c;
+}
+}  // namespace case_parsing
+
+CaseDescription parse_case(const nlohmann::json& case_json, const CaseLimits& limits) {
+  CaseErrors errors;
+  CaseDescription c = case_parsing::parse_case_into(case_json, limits, errors);
   if (errors.size() > 0) throw CaseInvalid(std::move(errors.list()));
   return c;
 }

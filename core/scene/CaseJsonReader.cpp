@@ -201,6 +201,7 @@ const json* ObjectReader::take(std::string_view key) {
                            std::string(key) + "'");
   taken_.push_back(key);
   if (!has(key)) return nullptr;
+  errors_.note_key_read(kind_, key);
   return &object_->find(key).value();
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <limits>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,6 +39,8 @@ Range non_negative(std::string_view unit = {});
 Range interval(double lo, bool lo_inclusive, double hi, bool hi_inclusive,
                std::string_view unit = {});
 
+// The errors found so far, and which "kind/key" pairs the case used (for the test that every
+// accepted key is exercised by some shipped case).
 class CaseErrors {
  public:
   void add(std::string path, std::string message) {
@@ -45,9 +48,14 @@ class CaseErrors {
   }
   std::size_t size() const { return list_.size(); }
   std::vector<CaseError>& list() { return list_; }
+  void note_key_read(std::string_view kind, std::string_view key) {
+    keys_read_.insert(std::string(kind) + "/" + std::string(key));
+  }
+  const std::set<std::string>& keys_read() const { return keys_read_; }
 
  private:
   std::vector<CaseError> list_;
+  std::set<std::string> keys_read_;
 };
 
 // Readers of one JSON value at a pointer; each reports its own type or range error and returns

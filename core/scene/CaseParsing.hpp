@@ -21,6 +21,10 @@ struct SceneFacts {
   bool walls_valid = false;
 };
 
+// parse_case's work: the typed case, with every error and the keys used left in `errors`.
+CaseDescription parse_case_into(const json& case_json, const CaseLimits& limits,
+                                CaseErrors& errors);
+
 SceneSpec parse_scene(const json& scene, const std::string& path, bool starts_from_result,
                       const CaseLimits& limits, CaseErrors& errors, SceneFacts& facts);
 
