@@ -83,8 +83,10 @@ std::optional<long long> read_integer(const json& v, const std::string& path, lo
   const std::string expected = "expected an integer in [" + std::to_string(lo) + ", " +
                                std::to_string(hi) + "]";
   if (v.is_number_unsigned()) {
+    // nlohmann stores every non-negative integer literal as unsigned.
     const auto u = v.get<unsigned long long>();
-    if (u <= static_cast<unsigned long long>(hi)) return static_cast<long long>(u);
+    if (u <= static_cast<unsigned long long>(hi) && static_cast<long long>(u) >= lo)
+      return static_cast<long long>(u);
     errors.add(path, expected + ", got " + std::to_string(u));
     return std::nullopt;
   }

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include "core/scene/CaseParsing.hpp"
@@ -197,7 +198,7 @@ BoilingLoading parse_boiling(ObjectReader& r, const StageContext& ctx, double st
     if (auto src = parse_cell_source(*s, r.path_of("source"), ctx.scene.domain.cells,
                                      ctx.facts.domain_valid, stage_time, ctx.errors)) {
       b.source = *src;
-      if (stage_time > 0 && b.source.start_time >= stage_time)
+      if (b.source.start_time >= stage_time)
         ctx.errors.add(r.path_of("source") + "/start_time",
                        "the source starts at or after the stage ends (" +
                            format_number(stage_time) + " s)");
@@ -293,6 +294,12 @@ RecordSpec parse_records(const json& v, const std::string& path, const StageCont
   return rec;
 }
 
+// The stage's duration, or infinity while it is unknown because its own fields were invalid
+// (so time checks against it add no second error).
+double known_time(const StageSpec& stage) {
+  return stage.end.time > 0 ? stage.end.time : std::numeric_limits<double>::infinity();
+}
+
 std::optional<StageSpec> parse_stage(const json& v, const std::string& path, std::size_t index,
                                      const SceneSpec& scene, const SceneFacts& facts,
                                      bool starts_from_result, CaseErrors& errors) {
@@ -333,7 +340,7 @@ std::optional<StageSpec> parse_stage(const json& v, const std::string& path, std
     if (const json* e = r.take("end", Need::Required, "the end condition (an object with time)"))
       stage.end = parse_end(*e, r.path_of("end"), ctx);
     if (*type == StageType::Packing) stage.loading = parse_packing(r);
-    else if (*type == StageType::Boiling) stage.loading = parse_boiling(r, ctx, stage.end.time);
+    else if (*type == StageType::Boiling) stage.loading = parse_boiling(r, ctx, known_time(stage));
     else stage.loading = HoldLoading{};
   }
   if (const json* w = r.take("water")) stage.water = parse_stage_water(*w, r.path_of("water"), ctx);
@@ -348,7 +355,7 @@ std::optional<StageSpec> parse_stage(const json& v, const std::string& path, std
                               "/water/drained_faces to [])");
   }
   if (const json* rec = r.take("records"))
-    stage.records = parse_records(*rec, r.path_of("records"), ctx, stage.end.time);
+    stage.records = parse_records(*rec, r.path_of("records"), ctx, known_time(stage));
   return stage;
 }
 
