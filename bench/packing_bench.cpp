@@ -69,15 +69,16 @@ Bed loose_column(std::size_t n, std::uint64_t seed) {
   const double L = 0.02 * std::sqrt(n / 1000.0);
   const LogNormalRadii radii{1e-3, 0.25, 0.6e-3, 1.6e-3};
   LatticePacking lattice;
-  lattice.spacing = 2.1 * radii.max;
-  lattice.jitter = 0.5;
-  const int across = static_cast<int>(std::floor(L / lattice.spacing));
+  const double spacing = 2.4 * radii.max;
+  lattice.spacing = Vec3::Constant(spacing);
+  lattice.jitter = 0.05;
+  const int across = static_cast<int>(std::floor(L / spacing));
   lattice.counts = {across, across, static_cast<int>((n + across * across - 1) / (across * across))};
-  lattice.origin = Vec3::Constant(0.5 * lattice.spacing);
+  lattice.origin = Vec3::Constant(0.5 * spacing);
   ParticleArrays all = lattice.generate(radii, kDensity, seed);
   Bed bed;
   for (std::size_t i = 0; i < n; ++i) bed.particles.add(all.position[i], all.radius[i], kDensity);
-  const double top = lattice.spacing * (lattice.counts[2] + 1);
+  const double top = spacing * (lattice.counts[2] + 1);
   bed.domain = Domain{Vec3::Zero(), Vec3(L, L, top), true};
   return bed;
 }

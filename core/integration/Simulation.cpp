@@ -114,6 +114,7 @@ void Simulation::prepare() {
   thread_force_.assign(threads_ > 1 ? threads_ - 1 : 0, std::vector<Vec3>(n));
   thread_torque_.assign(threads_ > 1 ? threads_ - 1 : 0, std::vector<Vec3>(n));
   rebuild_neighbours();
+  if (pending_history_) apply_history();
   prepared_ = true;
   if (!forces_current_) {
     // Velocity Verlet needs the forces of the starting state; the shear springs do not advance.
@@ -417,6 +418,44 @@ void Simulation::step() {
 
 void Simulation::run(long long steps) {
   for (long long s = 0; s < steps; ++s) step();
+}
+
+ContactHistory Simulation::contact_history() const {
+  ContactHistory h;
+  const NeighbourList& nl = neighbours_;
+  for (std::size_t i = 0; i + 1 < nl.first.size(); ++i)
+    for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k)
+      if (nl.shear[k].squaredNorm() > 0) {
+        h.pairs.push_back(static_cast<std::int32_t>(i));
+        h.pairs.push_back(static_cast<std::int32_t>(nl.neighbour[k]));
+        h.shear.push_back(nl.shear[k]);
+      }
+  for (const PlaneWall& w : walls_) h.wall_shear.push_back(w.shear);
+  return h;
+}
+
+void Simulation::restore_contact_history(ContactHistory history) {
+  if (history.pairs.size() != 2 * history.shear.size())
+    throw std::invalid_argument("contact history: pairs and shear springs differ in count");
+  pending_history_ = std::move(history);
+  prepared_ = false;
+}
+
+void Simulation::apply_history() {
+  const ContactHistory& h = *pending_history_;
+  NeighbourList& nl = neighbours_;
+  const std::size_t n = particles_.size();
+  for (std::size_t c = 0; c < h.shear.size(); ++c) {
+    const auto i = static_cast<std::size_t>(h.pairs[2 * c]);
+    const auto j = static_cast<std::uint32_t>(h.pairs[2 * c + 1]);
+    if (i >= n || j >= n) throw std::invalid_argument("contact history: particle index out of range");
+    const auto begin = nl.neighbour.begin() + nl.first[i], end = nl.neighbour.begin() + nl.first[i + 1];
+    const auto it = std::lower_bound(begin, end, j);
+    if (it != end && *it == j) nl.shear[it - nl.neighbour.begin()] = h.shear[c];
+  }
+  for (std::size_t w = 0; w < std::min(walls_.size(), h.wall_shear.size()); ++w)
+    if (h.wall_shear[w].size() == n) walls_[w].shear = h.wall_shear[w];
+  pending_history_.reset();
 }
 
 EnergyBudget Simulation::energy() const {

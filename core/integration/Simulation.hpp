@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/boundaries/PlaneWall.hpp"
@@ -18,6 +19,13 @@ struct SimulationSettings {
   double time_step = 0;            // s; 0 picks time_step_safety x the stable limit
   double time_step_safety = 0.5;   // fraction of the stable limit used by default
   int threads = 0;                 // 0: OpenMP's default
+};
+
+// Shear springs of a run, to continue it exactly from a result file.
+struct ContactHistory {
+  std::vector<std::int32_t> pairs;          // i, j of each touching pair, row by row
+  std::vector<Vec3> shear;                  // the pair's tangential spring
+  std::vector<std::vector<Vec3>> wall_shear;  // per wall (in order), per particle
 };
 
 struct EnergyBudget {
@@ -60,11 +68,16 @@ class Simulation {
   const ParticleArrays& particles() const { return particles_; }
   const Domain& domain() const { return domain_; }
   std::vector<PlaneWall>& walls() { return walls_; }
+  const std::vector<PlaneWall>& walls() const { return walls_; }
   std::vector<RigidGroup>& groups() { return groups_; }
   std::vector<std::unique_ptr<StepModel>>& models() { return models_; }
   const NeighbourList& neighbours() const { return neighbours_; }
   const ContactLaw& contact_law() const { return contact_; }
   const Vec3& gravity() const { return settings_.gravity; }
+
+  ContactHistory contact_history() const;
+  // Applied when the run is next prepared (after the neighbour list exists).
+  void restore_contact_history(ContactHistory history);
 
   EnergyBudget energy() const;
   // Number of touching pairs (overlap > 0) and largest overlap / smaller radius.
@@ -108,6 +121,7 @@ class Simulation {
   void sum_group_forces();
   void finish_kick();
   void rebuild_neighbours();
+  void apply_history();
   // Free components gain a_dt x acceleration; prescribed ones take their value at `time`.
   void advance_group_velocities(double a_dt, double time);
 
@@ -130,7 +144,8 @@ class Simulation {
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
   std::vector<double> pair_kn_, pair_cn_;  // per neighbour-list entry
   std::vector<std::size_t> thread_begin_;  // pair-balanced particle ranges
-  std::vector<Vec3> group_eval_;           // predicted end-of-step group velocities
+  std::vector<Vec3> group_eval_;
+  std::optional<ContactHistory> pending_history_;           // predicted end-of-step group velocities
 };
 
 }  // namespace liqdem
