@@ -72,16 +72,19 @@ double sphere_box_volume(const Vec3& centre, double r, const Vec3& lo, const Vec
 }
 
 void accumulate_solid_volume(const CellGrid& grid, const ParticleArrays& particles, std::vector<double>& cell_solid,
-                             std::vector<double>& volume_in_grid) {
+                             ParticleCellShares& shares) {
   cell_solid.assign(grid.cell_count(), 0.0);
-  volume_in_grid.assign(particles.size(), 0.0);
+  shares.offset.resize(particles.size() + 1);
+  shares.cell.clear();
+  shares.volume.clear();
+  shares.offset[0] = 0;
   for (std::size_t p = 0; p < particles.size(); ++p) {
-    double inside = 0.0;
     for_each_cell_share(grid, particles.position[p], particles.radius[p], [&](std::size_t cell, double v) {
       cell_solid[cell] += v;
-      inside += v;
+      shares.cell.push_back(cell);
+      shares.volume.push_back(v);
     });
-    volume_in_grid[p] = inside;
+    shares.offset[p + 1] = shares.cell.size();
   }
 }
 

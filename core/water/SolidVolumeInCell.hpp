@@ -27,10 +27,24 @@ double sphere_box_volume(const Vec3& centre, double r, const Vec3& lo, const Vec
 template <class Share>
 void for_each_cell_share(const CellGrid& grid, const Vec3& centre, double r, Share&& share);
 
-// Solid volume per cell of all particles (cell_solid is resized to grid.cell_count()) and,
-// per particle, its volume inside the grid (volume_in_grid resized to particles.size()).
+// Each particle's volume in each cell it overlaps, as compressed rows: particle p's shares are
+// entries [offset[p], offset[p + 1]).
+struct ParticleCellShares {
+  std::vector<std::size_t> offset;  // particles + 1
+  std::vector<std::size_t> cell;
+  std::vector<double> volume;
+
+  double volume_in_grid(std::size_t p) const {
+    double v = 0.0;
+    for (std::size_t e = offset[p]; e < offset[p + 1]; ++e) v += volume[e];
+    return v;
+  }
+};
+
+// Solid volume per cell of all particles (cell_solid is resized to grid.cell_count()) and the
+// shares of every particle.
 void accumulate_solid_volume(const CellGrid& grid, const ParticleArrays& particles, std::vector<double>& cell_solid,
-                             std::vector<double>& volume_in_grid);
+                             ParticleCellShares& shares);
 
 namespace detail {
 

@@ -1,0 +1,349 @@
+#include "core/water/PoreWaterGrid.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+
+namespace liqdem {
+
+namespace {
+
+void require(bool ok, const char* field, double value, const char* expected) {
+  if (ok) return;
+  std::ostringstream msg;
+  msg << "water " << field << " must be " << expected << ", got " << value;
+  throw std::invalid_argument(msg.str());
+}
+
+std::string cell_name(const CellGrid& grid, std::size_t cell) {
+  const auto c = grid.ijk(cell);
+  std::ostringstream s;
+  s << "cell " << cell << " (i, j, k) = (" << c[0] << ", " << c[1] << ", " << c[2] << ")";
+  return s.str();
+}
+
+}  // namespace
+
+void WaterParameters::validate() const {
+  require(std::isfinite(bulk_modulus) && bulk_modulus > 0.0, "bulk_modulus (Ew)", bulk_modulus, "a finite value > 0 Pa");
+  require(std::isfinite(permeability) && permeability >= 0.0, "permeability (k)", permeability, "a finite value >= 0 m/s");
+  require(std::isfinite(unit_weight) && unit_weight > 0.0, "unit_weight (gamma_w)", unit_weight, "a finite value > 0 N/m^3");
+}
+
+// Backward Euler on the free cells: (D + dt K) P(t) = D P(t-1) + (PV(t-1) - PV(t)) + dt (Q + K_b P_b),
+// D = PV(t-1)/Ew. The sparsity pattern is analysed once per topology; the numeric factorisation
+// is redone only when dt, k or any PV(t-1) changed.
+struct PoreWaterGrid::ImplicitSolver {
+  std::vector<std::ptrdiff_t> unknown;  // cell -> row, -1 for a prescribed cell
+  std::vector<std::size_t> cell_of_row;
+  Eigen::SparseMatrix<double> matrix;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  bool pattern_analysed = false;
+  bool factorised = false;
+  double factor_dt = 0.0, factor_conductance = 0.0;
+  std::vector<double> factor_storage;
+  Eigen::VectorXd rhs, solution;
+};
+
+PoreWaterGrid::PoreWaterGrid(const Domain& domain, double cell_size, const WaterParameters& parameters,
+                             WaterUpdate update)
+    : grid_(CellGrid::covering(domain, cell_size)), params_(parameters), update_(update) {
+  params_.validate();
+  const std::size_t n = grid_.cell_count();
+  pressure_.assign(n, 0.0);
+  solid_.assign(n, 0.0);
+  pore_.assign(n, grid_.cell_volume());
+  inflow_.assign(n, 0.0);
+  prescribed_.assign(n, 0);
+  rebuild_topology();
+}
+
+PoreWaterGrid::~PoreWaterGrid() = default;
+PoreWaterGrid::PoreWaterGrid(PoreWaterGrid&&) noexcept = default;
+PoreWaterGrid& PoreWaterGrid::operator=(PoreWaterGrid&&) noexcept = default;
+
+void PoreWaterGrid::set_parameters(const WaterParameters& parameters) {
+  parameters.validate();
+  params_ = parameters;
+  if (solver_) solver_->factorised = false;
+}
+
+void PoreWaterGrid::set_max_explicit_substeps(int n) {
+  require(n >= 1, "max_explicit_substeps", n, "at least 1");
+  max_explicit_substeps_ = n;
+}
+
+void PoreWaterGrid::set_drained(DomainFace face, bool drained) {
+  if (drained && grid_.periodic_x && (face == DomainFace::XLow || face == DomainFace::XHigh))
+    throw std::invalid_argument("water: an x face cannot be drained when x is periodic (the x faces are joined)");
+  drained_[static_cast<int>(face)] = drained;
+  rebuild_topology();
+}
+
+void PoreWaterGrid::set_inflow(std::size_t cell, double rate) {
+  if (cell >= grid_.cell_count()) throw std::out_of_range("water inflow: " + cell_name(grid_, cell) + " is not in the grid");
+  require(std::isfinite(rate), "inflow rate", rate, "finite (m^3/s)");
+  if (prescribed_[cell] && rate != 0.0)
+    throw std::invalid_argument("water inflow: " + cell_name(grid_, cell) + " has a prescribed pressure already");
+  inflow_[cell] = rate;
+}
+
+void PoreWaterGrid::set_prescribed_pressure(std::size_t cell, double pressure) {
+  if (cell >= grid_.cell_count())
+    throw std::out_of_range("water prescribed pressure: " + cell_name(grid_, cell) + " is not in the grid");
+  require(std::isfinite(pressure), "prescribed pressure", pressure, "finite (Pa)");
+  if (inflow_[cell] != 0.0)
+    throw std::invalid_argument("water prescribed pressure: " + cell_name(grid_, cell) + " has an inflow source already");
+  pressure_[cell] = pressure;
+  if (!prescribed_[cell]) {
+    prescribed_[cell] = 1;
+    rebuild_topology();
+  }
+}
+
+void PoreWaterGrid::clear_prescribed_pressure(std::size_t cell) {
+  if (cell >= grid_.cell_count()) throw std::out_of_range("water: " + cell_name(grid_, cell) + " is not in the grid");
+  if (prescribed_[cell]) {
+    prescribed_[cell] = 0;
+    rebuild_topology();
+  }
+}
+
+void PoreWaterGrid::set_pressure(std::size_t cell, double pressure) {
+  if (cell >= grid_.cell_count()) throw std::out_of_range("water pressure: " + cell_name(grid_, cell) + " is not in the grid");
+  require(std::isfinite(pressure), "pressure", pressure, "finite (Pa)");
+  if (prescribed_[cell])
+    throw std::invalid_argument("water pressure: " + cell_name(grid_, cell) + " is prescribed; use set_prescribed_pressure");
+  pressure_[cell] = pressure;
+}
+
+double PoreWaterGrid::void_ratio(std::size_t cell) const {
+  return solid_[cell] > 0.0 ? pore_[cell] / solid_[cell] : std::numeric_limits<double>::infinity();
+}
+
+double PoreWaterGrid::conductance() const { return params_.permeability * grid_.h / params_.unit_weight; }
+
+bool PoreWaterGrid::has_neighbour(std::size_t cell, int axis, int side, std::size_t& neighbour) const {
+  auto c = grid_.ijk(cell);
+  const int n = grid_.n[axis];
+  int i = c[axis] + side;
+  if (i < 0 || i >= n) {
+    if (!grid_.is_periodic(axis) || n == 1) return false;
+    i = (i + n) % n;
+  }
+  c[axis] = i;
+  neighbour = grid_.index(c[0], c[1], c[2]);
+  return true;
+}
+
+void PoreWaterGrid::rebuild_topology() {
+  faces_.clear();
+  drained_cells_.clear();
+  for (std::size_t a = 0; a < grid_.cell_count(); ++a) {
+    const auto c = grid_.ijk(a);
+    for (int d = 0; d < 3; ++d) {
+      std::size_t b;
+      if (has_neighbour(a, d, +1, b)) faces_.push_back({a, b});
+      if (c[d] == 0 && drained_[2 * d]) drained_cells_.push_back(a);
+      if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1]) drained_cells_.push_back(a);
+    }
+  }
+  solver_.reset();
+}
+
+void PoreWaterGrid::compute_pore_volume(const ParticleArrays& particles) {
+  accumulate_solid_volume(grid_, particles, solid_, shares_);
+  const double cell = grid_.cell_volume();
+  for (std::size_t a = 0; a < grid_.cell_count(); ++a) {
+    pore_[a] = cell - solid_[a];
+    if (!(pore_[a] > 0.0)) {
+      std::ostringstream msg;
+      msg << "water: " << cell_name(grid_, a) << " has no pore volume left (solid " << solid_[a] << " m^3 in a cell of "
+          << cell << " m^3); particles overlap too much for eq. (1)";
+      throw std::runtime_error(msg.str());
+    }
+  }
+}
+
+void PoreWaterGrid::reset_pore_volume(const ParticleArrays& particles) {
+  compute_pore_volume(particles);
+  have_pore_volume_ = true;
+}
+
+void PoreWaterGrid::advance(const ParticleArrays& particles, double dt) {
+  if (!have_pore_volume_) throw std::logic_error("PoreWaterGrid::advance called before reset_pore_volume");
+  require(std::isfinite(dt) && dt > 0.0, "time step", dt, "a finite value > 0 s");
+  const std::vector<double> old_pore = pore_;
+  compute_pore_volume(particles);
+  if (update_ == WaterUpdate::Explicit)
+    explicit_step(old_pore, dt);
+  else
+    implicit_step(old_pore, dt);
+}
+
+double PoreWaterGrid::explicit_stable_time_step() const { return stable_step_for(pore_); }
+
+double PoreWaterGrid::stable_step_for(const std::vector<double>& pore) const {
+  const double T = conductance();
+  if (T == 0.0) return std::numeric_limits<double>::infinity();
+  // Gershgorin bound on the eigenvalues of D^-1 K: (diagonal + |off-diagonal|) / D per row.
+  std::vector<double> row(grid_.cell_count(), 0.0);
+  for (const Face& f : faces_) {
+    row[f.a] += T * (prescribed_[f.b] ? 1.0 : 2.0);
+    row[f.b] += T * (prescribed_[f.a] ? 1.0 : 2.0);
+  }
+  for (std::size_t a : drained_cells_) row[a] += 2.0 * T;
+  double limit = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < grid_.cell_count(); ++a)
+    if (!prescribed_[a] && row[a] > 0.0) limit = std::min(limit, 2.0 * pore[a] / params_.bulk_modulus / row[a]);
+  return limit;
+}
+
+int PoreWaterGrid::explicit_substeps(double dt) const { return substeps_for(dt, explicit_stable_time_step()); }
+
+int PoreWaterGrid::substeps_for(double dt, double limit) const {
+  const double needed = std::ceil(dt / limit);
+  if (needed > max_explicit_substeps_) {
+    std::ostringstream msg;
+    msg << "explicit water update: dt = " << dt << " s needs " << needed << " sub-steps, more than the maximum "
+        << max_explicit_substeps_ << "; its stable step is " << limit << " s (h^2 / (6 c), c = k Ew / (gamma_w n), Ew = "
+        << params_.bulk_modulus << " Pa, k = " << params_.permeability << " m/s). Use the implicit update, a smaller "
+        << "Ew or k, or raise max_explicit_substeps";
+    throw std::runtime_error(msg.str());
+  }
+  return std::max(1, static_cast<int>(needed));
+}
+
+void PoreWaterGrid::explicit_step(const std::vector<double>& old_pore, double dt) {
+  // The limit uses PV(t-1), the storage the step divides by.
+  const int substeps = substeps_for(dt, stable_step_for(old_pore));
+  const double tau = dt / substeps;
+  const double T = conductance(), Ew = params_.bulk_modulus;
+  const std::size_t n = grid_.cell_count();
+  flow_.resize(n);
+  for (int s = 0; s < substeps; ++s) {
+    std::fill(flow_.begin(), flow_.end(), 0.0);
+    for (const Face& f : faces_) {
+      const double q = T * (pressure_[f.a] - pressure_[f.b]) * tau;
+      flow_[f.a] -= q;
+      flow_[f.b] += q;
+      if (prescribed_[f.a] != prescribed_[f.b]) balance_.injected += prescribed_[f.a] ? q : -q;
+    }
+    for (std::size_t a : drained_cells_) {
+      const double q = 2.0 * T * pressure_[a] * tau;
+      flow_[a] -= q;
+      if (!prescribed_[a]) balance_.drained += q;
+    }
+    for (std::size_t a = 0; a < n; ++a) {
+      if (prescribed_[a]) continue;
+      const double source = inflow_[a] * tau;
+      const double dpv = (pore_[a] - old_pore[a]) / substeps;
+      const double dp = Ew / old_pore[a] * (flow_[a] + source - dpv);  // eq. (1) plus the net inflow
+      pressure_[a] += dp;
+      balance_.injected += source;
+      balance_.stored += old_pore[a] * dp / Ew + dpv;
+    }
+  }
+}
+
+void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt) {
+  const std::size_t n = grid_.cell_count();
+  const double T = conductance(), Ew = params_.bulk_modulus;
+  if (!solver_) {
+    solver_ = std::make_unique<ImplicitSolver>();
+    solver_->unknown.assign(n, -1);
+    for (std::size_t a = 0; a < n; ++a)
+      if (!prescribed_[a]) {
+        solver_->unknown[a] = static_cast<std::ptrdiff_t>(solver_->cell_of_row.size());
+        solver_->cell_of_row.push_back(a);
+      }
+  }
+  ImplicitSolver& s = *solver_;
+  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(s.cell_of_row.size());
+  if (rows == 0) return;
+
+  std::vector<double> storage(static_cast<std::size_t>(rows));
+  for (std::ptrdiff_t r = 0; r < rows; ++r) storage[r] = old_pore[s.cell_of_row[r]] / Ew;
+  const bool same = s.factorised && s.factor_dt == dt && s.factor_conductance == T && s.factor_storage == storage;
+  if (!same) {
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(static_cast<std::size_t>(rows) + 4 * faces_.size() + drained_cells_.size());
+    for (std::ptrdiff_t r = 0; r < rows; ++r) entries.emplace_back(r, r, storage[r]);
+    for (const Face& f : faces_) {
+      const std::ptrdiff_t ra = s.unknown[f.a], rb = s.unknown[f.b];
+      if (ra >= 0) entries.emplace_back(ra, ra, dt * T);
+      if (rb >= 0) entries.emplace_back(rb, rb, dt * T);
+      if (ra >= 0 && rb >= 0) {
+        entries.emplace_back(ra, rb, -dt * T);
+        entries.emplace_back(rb, ra, -dt * T);
+      }
+    }
+    for (std::size_t a : drained_cells_)
+      if (s.unknown[a] >= 0) entries.emplace_back(s.unknown[a], s.unknown[a], 2.0 * dt * T);
+    s.matrix.resize(rows, rows);
+    s.matrix.setFromTriplets(entries.begin(), entries.end());
+    if (!s.pattern_analysed) {
+      s.ldlt.analyzePattern(s.matrix);
+      s.pattern_analysed = true;
+    }
+    s.ldlt.factorize(s.matrix);
+    if (s.ldlt.info() != Eigen::Success)
+      throw std::runtime_error("implicit water update: the sparse LDL^T factorisation failed (matrix not positive definite)");
+    s.factorised = true;
+    s.factor_dt = dt;
+    s.factor_conductance = T;
+    s.factor_storage = std::move(storage);
+  }
+
+  s.rhs.resize(rows);
+  for (std::ptrdiff_t r = 0; r < rows; ++r) {
+    const std::size_t a = s.cell_of_row[r];
+    s.rhs[r] = s.factor_storage[r] * pressure_[a] + (old_pore[a] - pore_[a]) + dt * inflow_[a];
+  }
+  for (const Face& f : faces_) {
+    const std::ptrdiff_t ra = s.unknown[f.a], rb = s.unknown[f.b];
+    if (ra >= 0 && rb < 0) s.rhs[ra] += dt * T * pressure_[f.b];
+    if (rb >= 0 && ra < 0) s.rhs[rb] += dt * T * pressure_[f.a];
+  }
+  s.solution = s.ldlt.solve(s.rhs);
+
+  // Volume balance from the new pressures, independently of the solve.
+  for (std::ptrdiff_t r = 0; r < rows; ++r) {
+    const std::size_t a = s.cell_of_row[r];
+    balance_.stored += s.factor_storage[r] * (s.solution[r] - pressure_[a]) + (pore_[a] - old_pore[a]);
+    balance_.injected += dt * inflow_[a];
+    pressure_[a] = s.solution[r];
+  }
+  for (const Face& f : faces_)
+    if (prescribed_[f.a] != prescribed_[f.b]) {
+      const double q = dt * T * (pressure_[f.a] - pressure_[f.b]);
+      balance_.injected += prescribed_[f.a] ? q : -q;
+    }
+  for (std::size_t a : drained_cells_)
+    if (!prescribed_[a]) balance_.drained += 2.0 * dt * T * pressure_[a];
+}
+
+void PoreWaterGrid::cell_pressure_gradients(std::vector<Vec3>& gradient) const {
+  const std::size_t n = grid_.cell_count();
+  gradient.assign(n, Vec3::Zero());
+  const double h = grid_.h;
+  for (std::size_t a = 0; a < n; ++a) {
+    for (int d = 0; d < 3; ++d) {
+      double sum = 0.0;
+      for (int side : {-1, +1}) {
+        std::size_t b;
+        if (has_neighbour(a, d, side, b)) {
+          sum += side * (pressure_[b] - pressure_[a]) / h;
+        } else {
+          if (drained_[2 * d + (side > 0)]) sum += side * (0.0 - pressure_[a]) / (0.5 * h);
+        }
+      }
+      gradient[a][d] = 0.5 * sum;
+    }
+  }
+}
+
+}  // namespace liqdem

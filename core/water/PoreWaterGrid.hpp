@@ -1,0 +1,137 @@
+#pragma once
+// Pore water on cubic cells: eq. (1) of Meguro & Ravichandran, dP = (PV(t-1) - PV(t)) / PV(t-1) * Ew,
+// plus Darcy flow q = k A (dP / gamma_w) / h between face-adjacent cells. See docs/water.md.
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "core/geometry/Domain.hpp"
+#include "core/geometry/ParticleArrays.hpp"
+#include "core/water/CellGrid.hpp"
+#include "core/water/SolidVolumeInCell.hpp"
+
+namespace liqdem {
+
+// Per-stage water parameters. No defaults: every field must be set (validate() names a missing one).
+struct WaterParameters {
+  double bulk_modulus = std::numeric_limits<double>::quiet_NaN();  // Ew [Pa]
+  double permeability = std::numeric_limits<double>::quiet_NaN();  // k [m/s], Darcy's coefficient
+  double unit_weight = std::numeric_limits<double>::quiet_NaN();   // gamma_w [N/m^3]
+
+  // Throws std::invalid_argument naming the field, the value and the accepted range.
+  void validate() const;
+};
+
+enum class WaterUpdate {
+  Explicit,  // the paper's: forward Euler, sub-stepped to its stability limit (see explicit_substeps)
+  Implicit,  // backward Euler, one sparse LDL^T solve per step; stable for any Ew, k, dt
+};
+
+enum class DomainFace { XLow, XHigh, YLow, YHigh, ZLow, ZHigh };
+
+// Water volumes [m^3] accumulated since construction or reset_balance(). Stored is the change of
+// water held by the free (not prescribed-pressure) cells: sum of PV(t-1) dP / Ew + dPV.
+struct WaterVolumeBalance {
+  double injected = 0.0;  // by inflow sources and by prescribed-pressure cells into their neighbours
+  double drained = 0.0;   // out through drained domain faces
+  double stored = 0.0;
+  double residual() const { return stored - (injected - drained); }
+};
+
+class PoreWaterGrid {
+ public:
+  // cell_size: edge h of the cubic cells; the domain's extents must be integer multiples of it.
+  PoreWaterGrid(const Domain& domain, double cell_size, const WaterParameters& parameters,
+                WaterUpdate update = WaterUpdate::Implicit);
+  ~PoreWaterGrid();
+  PoreWaterGrid(PoreWaterGrid&&) noexcept;
+  PoreWaterGrid& operator=(PoreWaterGrid&&) noexcept;
+
+  const CellGrid& cells() const { return grid_; }
+
+  // Stage controls.
+  void set_parameters(const WaterParameters& parameters);
+  const WaterParameters& parameters() const { return params_; }
+  void set_update(WaterUpdate update) { update_ = update; }
+  WaterUpdate update() const { return update_; }
+  // Largest number of explicit sub-steps per advance() before it refuses (default 100).
+  void set_max_explicit_substeps(int n);
+  // Faces are impermeable unless drained (P = 0 on the face, half a cell from the last centre).
+  // Periodic x faces cannot be drained (they are not boundaries).
+  void set_drained(DomainFace face, bool drained = true);
+  bool is_drained(DomainFace face) const { return drained_[static_cast<int>(face)]; }
+  // Sources. An inflow rate [m^3/s] of water entering the cell (negative withdraws); a prescribed
+  // excess pressure holds the cell at P and supplies whatever flows to its neighbours.
+  void set_inflow(std::size_t cell, double rate);
+  void set_prescribed_pressure(std::size_t cell, double pressure);
+  void clear_prescribed_pressure(std::size_t cell);
+  bool is_prescribed(std::size_t cell) const { return prescribed_[cell]; }
+
+  // State. set_pressure sets an initial or restarted excess pressure of a free cell.
+  void set_pressure(std::size_t cell, double pressure);
+  // Solid and pore volumes from the particles, taken as the reference PV(t-1) without any pressure
+  // change (start of a run, or particles added/removed). Throws if a cell has no pore volume.
+  void reset_pore_volume(const ParticleArrays& particles);
+  // One water step of length dt to the particles' current positions: eq. (1) for the pore volume
+  // change, Darcy flow, sources. Throws std::runtime_error if the explicit update would need more
+  // than the allowed sub-steps (message gives the stable step), or if a cell loses all pore volume.
+  void advance(const ParticleArrays& particles, double dt);
+
+  // Stability limit of one explicit step at the current pore volumes:
+  // min over cells of 2 (PV/Ew) / (sum of face conductances + those to free neighbours);
+  // h^2 / (6 c) with c = k Ew / (gamma_w n) for an interior cell. Infinite when k = 0.
+  double explicit_stable_time_step() const;
+  // Sub-steps the explicit update takes for a step dt; throws (naming the limit) above the maximum.
+  int explicit_substeps(double dt) const;
+
+  // Per cell (flat index, see CellGrid).
+  double pressure(std::size_t cell) const { return pressure_[cell]; }
+  const std::vector<double>& pressures() const { return pressure_; }
+  double solid_volume(std::size_t cell) const { return solid_[cell]; }
+  double pore_volume(std::size_t cell) const { return pore_[cell]; }
+  double porosity(std::size_t cell) const { return pore_[cell] / grid_.cell_volume(); }
+  // PV / V_solid; +infinity for a cell without solid.
+  double void_ratio(std::size_t cell) const;
+  // Pressure gradient at each cell centre [Pa/m]: per axis the mean of the two face gradients
+  // (interior: (P_b - P_a)/h; drained face: P over h/2; impermeable face: 0).
+  void cell_pressure_gradients(std::vector<Vec3>& gradient) const;
+  // Each particle's volume in each cell, from the last reset_pore_volume/advance.
+  const ParticleCellShares& particle_shares() const { return shares_; }
+
+  const WaterVolumeBalance& balance() const { return balance_; }
+  void reset_balance() { balance_ = {}; }
+
+ private:
+  struct Face {
+    std::size_t a, b;
+  };
+  struct ImplicitSolver;
+
+  void rebuild_topology();
+  void compute_pore_volume(const ParticleArrays& particles);
+  void explicit_step(const std::vector<double>& old_pore, double dt);
+  void implicit_step(const std::vector<double>& old_pore, double dt);
+  double conductance() const;
+  double stable_step_for(const std::vector<double>& pore) const;
+  int substeps_for(double dt, double limit) const;
+  bool has_neighbour(std::size_t cell, int axis, int side, std::size_t& neighbour) const;
+
+  CellGrid grid_;
+  WaterParameters params_;
+  WaterUpdate update_;
+  int max_explicit_substeps_ = 100;
+  bool drained_[6] = {false, false, false, false, false, false};
+  bool have_pore_volume_ = false;
+
+  std::vector<double> pressure_, solid_, pore_, inflow_;
+  ParticleCellShares shares_;
+  std::vector<char> prescribed_;
+  std::vector<Face> faces_;                // face-adjacent pairs, each physical face once
+  std::vector<std::size_t> drained_cells_; // one entry per drained face of a cell
+  std::vector<double> flow_;               // scratch for the explicit update
+  std::unique_ptr<ImplicitSolver> solver_;
+  WaterVolumeBalance balance_;
+};
+
+}  // namespace liqdem

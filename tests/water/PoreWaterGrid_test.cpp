@@ -1,0 +1,362 @@
+#include "core/water/PoreWaterGrid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include "core/water/SolidVolumeInCell.hpp"
+
+using namespace liqdem;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+WaterParameters water(double Ew, double k, double gamma_w = 9810.0) {
+  WaterParameters p;
+  p.bulk_modulus = Ew;
+  p.permeability = k;
+  p.unit_weight = gamma_w;
+  return p;
+}
+
+Domain box(const Vec3& hi, bool periodic_x = false) {
+  Domain d;
+  d.lo = Vec3::Zero();
+  d.hi = hi;
+  d.periodic_x = periodic_x;
+  return d;
+}
+
+// One fixed sphere at the centre of every cell, so every cell has the same porosity.
+ParticleArrays sphere_per_cell(const CellGrid& g, double radius_fraction) {
+  ParticleArrays p;
+  for (std::size_t c = 0; c < g.cell_count(); ++c) p.add(g.centre(c), radius_fraction * g.h, 2650.0);
+  return p;
+}
+
+// Excess pressure of Terzaghi's 1-D consolidation (uniform initial P0, drained at distance
+// zeta = 0, impermeable at zeta = H): P / P0 = sum 2/M sin(M zeta/H) exp(-M^2 T), M = (2m+1) pi/2.
+double terzaghi(double zeta_over_H, double T) {
+  double u = 0.0;
+  for (int m = 0; m < 400; ++m) {
+    const double M = (2 * m + 1) * pi / 2;
+    u += 2.0 / M * std::sin(M * zeta_over_H) * std::exp(-M * M * T);
+  }
+  return u;
+}
+
+// Column of N cells (1 x 1 x N), drained top, fixed particles, uniform initial excess pressure.
+// Returns the largest |P - P_exact| / P0 over the cells at T = 0.05, 0.1, 0.2, 0.5, 1.
+double column_error(int N, double dt_T, WaterUpdate update) {
+  const double H = 1.0, h = H / N, P0 = 1000.0;
+  const WaterParameters w = water(1e6, 1e-2, 1e4);
+  PoreWaterGrid grid(box(Vec3(h, h, H)), h, w, update);
+  grid.set_max_explicit_substeps(1);
+  grid.set_drained(DomainFace::ZHigh);
+  const ParticleArrays particles = sphere_per_cell(grid.cells(), 0.3);
+  grid.reset_pore_volume(particles);
+  for (std::size_t c = 0; c < grid.cells().cell_count(); ++c) grid.set_pressure(c, P0);
+  const double n = grid.porosity(0);
+  const double c = w.permeability * w.bulk_modulus / (w.unit_weight * n);
+  const double t_unit = H * H / c;  // T = t / t_unit
+  double error = 0.0;
+  long step = 0;
+  for (double T : {0.05, 0.1, 0.2, 0.5, 1.0}) {
+    const long target = std::lround(T / dt_T);
+    for (; step < target; ++step) grid.advance(particles, dt_T * t_unit);
+    for (std::size_t cell = 0; cell < grid.cells().cell_count(); ++cell) {
+      const double zeta = H - grid.cells().centre(cell).z();
+      error = std::max(error, std::abs(grid.pressure(cell) / P0 - terzaghi(zeta / H, step * dt_T)));
+    }
+  }
+  return error;
+}
+
+}  // namespace
+
+TEST(PoreWaterGrid, ParametersAreValidatedByName) {
+  const Domain d = box(Vec3(1, 1, 1));
+  try {
+    PoreWaterGrid(d, 0.5, water(1e6, -1.0));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("permeability"), std::string::npos) << e.what();
+  }
+  WaterParameters missing;
+  missing.bulk_modulus = 1e6;
+  missing.permeability = 1e-3;
+  try {
+    PoreWaterGrid(d, 0.5, missing);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unit_weight"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(PoreWaterGrid(d, 0.3, water(1e6, 1e-3)), std::invalid_argument);  // 1 / 0.3 is not whole
+  PoreWaterGrid periodic(box(Vec3(1, 1, 1), true), 0.5, water(1e6, 1e-3));
+  EXPECT_THROW(periodic.set_drained(DomainFace::XLow), std::invalid_argument);
+  periodic.set_prescribed_pressure(0, 10.0);
+  EXPECT_THROW(periodic.set_inflow(0, 1e-6), std::invalid_argument);
+  EXPECT_THROW(periodic.set_pressure(0, 1.0), std::invalid_argument);
+}
+
+TEST(PoreWaterGrid, VolumesAndVoidRatioComeFromTheExactSphereVolumes) {
+  PoreWaterGrid grid(box(Vec3(2, 1, 1)), 1.0, water(1e6, 0.0));
+  ParticleArrays p;
+  p.add(Vec3(0.5, 0.5, 0.5), 0.3, 2650.0);  // inside cell 0
+  p.add(Vec3(1.0, 0.5, 0.5), 0.2, 2650.0);  // half in each cell
+  grid.reset_pore_volume(p);
+  const double v0 = 4.0 / 3.0 * pi * 0.027, v1 = 4.0 / 3.0 * pi * 0.008;
+  // Round-off only: a handful of operations on O(1) volumes.
+  EXPECT_NEAR(grid.solid_volume(0), v0 + v1 / 2, 1e-14);
+  EXPECT_NEAR(grid.pore_volume(1), 1.0 - v1 / 2, 1e-14);
+  EXPECT_NEAR(grid.void_ratio(0), (1.0 - v0 - v1 / 2) / (v0 + v1 / 2), 1e-13);
+  EXPECT_NEAR(grid.porosity(1), 1.0 - v1 / 2, 1e-14);
+  ParticleArrays none;
+  grid.reset_pore_volume(none);
+  EXPECT_TRUE(std::isinf(grid.void_ratio(0)));
+}
+
+TEST(PoreWaterGrid, UndrainedPressureFollowsEquationOne) {
+  // k = 0: no flow, so each cell's pressure change is exactly eq. (1) with the exact volumes.
+  for (WaterUpdate update : {WaterUpdate::Explicit, WaterUpdate::Implicit}) {
+    const double Ew = 2.2e9;
+    PoreWaterGrid grid(box(Vec3(2, 1, 1)), 1.0, water(Ew, 0.0), update);
+    ParticleArrays p;
+    p.add(Vec3(0.75, 0.5, 0.5), 0.2, 2650.0);
+    grid.reset_pore_volume(p);
+    const double pv0 = grid.pore_volume(0), pv1 = grid.pore_volume(1);
+    p.position[0].x() = 0.9;  // now 0.1 beyond the face into cell 1
+    grid.advance(p, 1e-3);
+    const double cap = pi / 3.0 * (0.2 - 0.1) * (0.2 - 0.1) * (0.4 + 0.1);
+    EXPECT_NEAR(grid.pore_volume(1), pv1 - cap, 1e-15);
+    // Relative 1e-12: eq. (1) is two roundings of a product; the volumes are exact closed forms.
+    EXPECT_NEAR(grid.pressure(1), (pv1 - grid.pore_volume(1)) / pv1 * Ew, 1e-12 * Ew * cap / pv1);
+    EXPECT_NEAR(grid.pressure(0), (pv0 - grid.pore_volume(0)) / pv0 * Ew, 1e-12 * Ew * cap / pv0);
+    EXPECT_LT(grid.pressure(0), 0.0);
+  }
+}
+
+TEST(PoreWaterGrid, ExplicitLimitIsTheThreeDimensionalDiffusionLimit) {
+  // Interior cell of a grid with no particles (n = 1): dt <= h^2 / (6 c), c = k Ew / gamma_w.
+  const double h = 0.1, Ew = 1e6, k = 1e-3, gw = 9810.0;
+  PoreWaterGrid grid(box(Vec3(0.4, 0.3, 0.3), true), h, water(Ew, k, gw), WaterUpdate::Explicit);
+  grid.reset_pore_volume(ParticleArrays{});
+  const double c = k * Ew / gw;
+  EXPECT_NEAR(grid.explicit_stable_time_step(), h * h / (6 * c), 1e-12 * h * h / (6 * c));
+}
+
+TEST(PoreWaterGrid, ExplicitLimitIsSharpForTheFastestMode) {
+  // A periodic ring of cells with the checkerboard pressure: forward Euler multiplies it by
+  // 1 - dt lambda_max, which is exactly -1 at the limit (neither grows nor decays), so the
+  // limit is neither loose nor conservative.
+  const double h = 0.1;
+  PoreWaterGrid grid(box(Vec3(0.8, 0.1, 0.1), true), h, water(1e6, 1e-3), WaterUpdate::Explicit);
+  grid.reset_pore_volume(ParticleArrays{});
+  for (std::size_t c = 0; c < 8; ++c) grid.set_pressure(c, c % 2 ? 1.0 : -1.0);
+  grid.advance(ParticleArrays{}, grid.explicit_stable_time_step());
+  for (std::size_t c = 0; c < 8; ++c) EXPECT_NEAR(grid.pressure(c), c % 2 ? -1.0 : 1.0, 1e-12);
+}
+
+TEST(PoreWaterGrid, ExplicitSubStepsToItsLimitAndRefusesBeyondTheMaximum) {
+  const double h = 0.1;
+  const WaterParameters w = water(1e6, 1e-3);
+  auto make = [&] {
+    PoreWaterGrid g(box(Vec3(0.4, 0.3, 0.3), true), h, w, WaterUpdate::Explicit);
+    g.set_drained(DomainFace::ZHigh);
+    g.reset_pore_volume(ParticleArrays{});
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t c = 0; c < g.cells().cell_count(); ++c) g.set_pressure(c, u(rng));
+    return g;
+  };
+  PoreWaterGrid once = make(), manual = make();
+  const double limit = once.explicit_stable_time_step();
+  const double dt = 3.5 * limit;
+  EXPECT_EQ(once.explicit_substeps(dt), 4);
+  once.advance(ParticleArrays{}, dt);
+  for (int s = 0; s < 4; ++s) manual.advance(ParticleArrays{}, dt / 4);
+  for (std::size_t c = 0; c < once.cells().cell_count(); ++c) EXPECT_EQ(once.pressure(c), manual.pressure(c)) << c;
+
+  once.set_max_explicit_substeps(3);
+  try {
+    once.advance(ParticleArrays{}, dt);
+    FAIL() << "expected a refusal";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("stable step"), std::string::npos) << what;
+    EXPECT_NE(what.find("implicit"), std::string::npos) << what;
+  }
+}
+
+TEST(PoreWaterGrid, ExplicitRefusesRealWaterWithHighPermeability) {
+  PoreWaterGrid grid(box(Vec3(0.05, 0.05, 0.05), true), 0.01, water(2.2e9, 1.0), WaterUpdate::Explicit);
+  grid.reset_pore_volume(ParticleArrays{});
+  EXPECT_LT(grid.explicit_stable_time_step(), 1e-9);
+  EXPECT_THROW(grid.advance(ParticleArrays{}, 1e-6), std::runtime_error);
+}
+
+TEST(PoreWaterGrid, ImplicitIsStableWithRealWaterAndHighPermeability) {
+  // Ew = 2.2 GPa, k = 1 m/s, moving particles, dt five orders above the explicit limit. Backward
+  // Euler with an M-matrix cannot create a new extremum, so |P| stays within the largest of the
+  // initial |P| and the pressures the particle motion itself induces (eq. (1), bounded below).
+  const double h = 0.01;
+  PoreWaterGrid grid(box(Vec3(0.05, 0.04, 0.04), true), h, water(2.2e9, 1.0), WaterUpdate::Implicit);
+  grid.set_drained(DomainFace::ZHigh);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(0.0, 0.05), uyz(0.002, 0.038), jitter(-1e-6, 1e-6);
+  ParticleArrays p;
+  for (int i = 0; i < 150; ++i) p.add(Vec3(ux(rng), uyz(rng), uyz(rng)), 0.0015, 2650.0);
+  grid.reset_pore_volume(p);
+  const double dt = 1e-5;
+  EXPECT_GT(dt / grid.explicit_stable_time_step(), 1e5);
+  for (std::size_t c = 0; c < grid.cells().cell_count(); ++c) grid.set_pressure(c, 1e4 * std::sin(double(c)));
+  double largest = 1e4;
+  for (int s = 0; s < 200; ++s) {
+    for (auto& x : p.position) x += Vec3(jitter(rng), jitter(rng), jitter(rng));
+    grid.advance(p, dt);
+    double m = 0.0;
+    for (double P : grid.pressures()) {
+      ASSERT_TRUE(std::isfinite(P));
+      m = std::max(m, std::abs(P));
+    }
+    EXPECT_LE(m, largest * 1.0001 + 2.2e9 * 1e-6) << "step " << s;  // + one step's eq.(1) scale
+    largest = std::max(m, 1.0);
+  }
+  EXPECT_LT(largest, 1e3);  // drained: the initial field has decayed
+}
+
+TEST(PoreWaterGrid, ColumnDiffusionMatchesTerzaghiFourierSeries) {
+  // Cell-centred finite volumes are second order in h; backward Euler first order in dt. At 20
+  // cells and dT = 1e-3 both errors are well under the 1 % the issue asks for.
+  const double implicit_error = column_error(20, 1e-3, WaterUpdate::Implicit);
+  const double explicit_error = column_error(20, 1.0 / 1000, WaterUpdate::Explicit);  // limit: dT = 1/800
+  std::printf("column N = 20: max |P - P_exact| / P0 implicit %.2e, explicit %.2e\n", implicit_error, explicit_error);
+  EXPECT_LE(implicit_error, 0.01);
+  EXPECT_LE(explicit_error, 0.01);
+}
+
+TEST(PoreWaterGrid, ColumnDiffusionConvergesWithCellSizeAndTimeStep) {
+  std::printf("   N    dT        error (explicit, dT = 0.4 / N^2)\n");
+  double previous = 1.0;
+  for (int N : {10, 20, 40, 80}) {
+    const double dT = 0.05 / std::ceil(0.05 / (0.4 / (N * N)));
+    const double e = column_error(N, dT, WaterUpdate::Explicit);
+    std::printf("%4d  %.2e  %.3e\n", N, dT, e);
+    // Second order in h (dt follows h^2): halving h cuts the error ~4x once asymptotic (from
+    // N = 10 on; measured 3.7x and 4.0x); 3x leaves room for the initial discontinuity.
+    if (N > 10) {
+      EXPECT_LT(e, previous / 3.0) << N;
+    }
+    previous = e;
+  }
+  std::printf("   N    dT        error (implicit)\n");
+  previous = 1.0;
+  for (double dT : {0.01, 0.005, 0.0025, 0.00125}) {
+    const double e = column_error(40, dT, WaterUpdate::Implicit);
+    std::printf("%4d  %.2e  %.3e\n", 40, dT, e);
+    // First order in dt: halving dt should halve the error; 1.6x allows the spatial error floor.
+    EXPECT_LT(e, previous / 1.6) << dT;
+    previous = e;
+  }
+}
+
+TEST(PoreWaterGrid, SteadyDarcyFlowThroughAColumn) {
+  // Prescribed P at the bottom cell, drained top: a linear head over (N - 1/2) h, so the flow out
+  // is q = k A (P / gamma_w) / ((N - 1/2) h), exact for the finite-volume scheme.
+  const int N = 8;
+  const double h = 0.05, k = 2e-4, gw = 9810.0, P = 5e3;
+  PoreWaterGrid grid(box(Vec3(h, h, N * h)), h, water(1e8, k, gw));
+  grid.set_drained(DomainFace::ZHigh);
+  grid.reset_pore_volume(ParticleArrays{});
+  grid.set_prescribed_pressure(0, P);
+  const double dt = 1e4;  // far beyond the relaxation time: one step reaches the steady state
+  grid.advance(ParticleArrays{}, dt);
+  grid.reset_balance();
+  grid.advance(ParticleArrays{}, dt);
+  const double q = k * h * h * (P / gw) / ((N - 0.5) * h);
+  // 1e-9: the steady state is reached to (relaxation time / dt) ~ 1e-10 after two steps.
+  EXPECT_NEAR(grid.balance().drained / dt, q, 1e-9 * q);
+  EXPECT_NEAR(grid.balance().injected / dt, q, 1e-9 * q);
+  for (int c = 1; c < N; ++c) EXPECT_NEAR(grid.pressure(c), P * (N - 0.5 - c) / (N - 0.5), 1e-9 * P);
+}
+
+TEST(PoreWaterGrid, WaterCrossesThePeriodicFace) {
+  // A pressure bump in cell 0 of a periodic ring spreads equally to cells 1 and nx-1.
+  PoreWaterGrid grid(box(Vec3(0.6, 0.1, 0.1), true), 0.1, water(1e6, 1e-3));
+  grid.reset_pore_volume(ParticleArrays{});
+  grid.set_pressure(0, 100.0);
+  grid.advance(ParticleArrays{}, 0.01);
+  EXPECT_GT(grid.pressure(5), 1.0);
+  EXPECT_NEAR(grid.pressure(5), grid.pressure(1), 1e-12 * 100.0);
+  EXPECT_NEAR(std::abs(grid.balance().residual()), 0.0, 1e-20);
+}
+
+namespace {
+
+// Periodic-x box with moving particles, closed (no drained face, no source).
+double closed_system_residual(WaterUpdate update, double Ew, double k, double& moved_volume) {
+  const double h = 0.01;
+  PoreWaterGrid grid(box(Vec3(0.04, 0.03, 0.03), true), h, water(Ew, k), update);
+  grid.set_max_explicit_substeps(1000);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(0.0, 0.04), uyz(0.002, 0.028), jitter(-2e-5, 2e-5);
+  ParticleArrays p;
+  for (int i = 0; i < 120; ++i) p.add(Vec3(ux(rng), uyz(rng), uyz(rng)), 0.0015, 2650.0);
+  grid.reset_pore_volume(p);
+  moved_volume = 0.0;
+  for (int s = 0; s < 100; ++s) {
+    const std::vector<double> before = [&] {
+      std::vector<double> v(grid.cells().cell_count());
+      for (std::size_t c = 0; c < v.size(); ++c) v[c] = grid.pore_volume(c);
+      return v;
+    }();
+    for (auto& x : p.position) x += Vec3(jitter(rng), jitter(rng), jitter(rng));
+    grid.advance(p, 1e-4);
+    for (std::size_t c = 0; c < before.size(); ++c) moved_volume += std::abs(grid.pore_volume(c) - before[c]);
+  }
+  EXPECT_EQ(grid.balance().injected, 0.0);
+  EXPECT_EQ(grid.balance().drained, 0.0);
+  return grid.balance().residual();
+}
+
+}  // namespace
+
+TEST(PoreWaterGrid, ClosedSystemConservesWaterVolume) {
+  // Stored change must be zero up to round-off of the sums of O(|dPV|) terms (1e-12 of the
+  // volume moved in and out of cells).
+  double moved = 0.0;
+  const double r_implicit = closed_system_residual(WaterUpdate::Implicit, 2.2e9, 1.0, moved);
+  std::printf("closed system, implicit Ew 2.2e9 k 1: residual %.3e m^3 of %.3e m^3 moved\n", r_implicit, moved);
+  EXPECT_LE(std::abs(r_implicit), 1e-12 * moved);
+  const double r_explicit = closed_system_residual(WaterUpdate::Explicit, 1e5, 1e-4, moved);
+  std::printf("closed system, explicit Ew 1e5 k 1e-4: residual %.3e m^3 of %.3e m^3 moved\n", r_explicit, moved);
+  EXPECT_LE(std::abs(r_explicit), 1e-12 * moved);
+}
+
+TEST(PoreWaterGrid, InjectedVolumeIsStoredOrDrained) {
+  // Inflow into one cell, drained top: injected = stored + drained, to round-off (1e-12 of the
+  // injected volume); once steady, the drained rate equals the inflow rate.
+  for (WaterUpdate update : {WaterUpdate::Implicit, WaterUpdate::Explicit}) {
+    const double h = 0.02, rate = 1e-7;
+    PoreWaterGrid grid(box(Vec3(0.1, 0.1, 0.1), true), h, water(1e5, 1e-3), update);
+    grid.set_max_explicit_substeps(1000);
+    grid.set_drained(DomainFace::ZHigh);
+    const ParticleArrays p = sphere_per_cell(grid.cells(), 0.35);
+    grid.reset_pore_volume(p);
+    grid.set_inflow(grid.cells().index(2, 2, 0), rate);
+    const double dt = 0.01;
+    for (int s = 0; s < 300; ++s) grid.advance(p, dt);
+    const WaterVolumeBalance& b = grid.balance();
+    std::printf("%s: injected %.4e stored %.4e drained %.4e residual %.2e m^3\n",
+                update == WaterUpdate::Implicit ? "implicit" : "explicit", b.injected, b.stored, b.drained, b.residual());
+    EXPECT_NEAR(b.injected, 300 * dt * rate, 1e-12 * b.injected);
+    EXPECT_GT(b.stored, 0.0);
+    EXPECT_GT(b.drained, 0.0);
+    EXPECT_LE(std::abs(b.residual()), 1e-12 * b.injected);
+  }
+}
