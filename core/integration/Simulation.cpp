@@ -107,12 +107,14 @@ void Simulation::prepare() {
     dt_ = settings_.time_step_safety * limit;
   }
   const std::size_t n = particles_.size();
+  // Below a few thousand particles a step is too short to repay waking threads.
+  loop_threads_ = n >= kParallelParticles ? threads_ : 1;
   for (PlaneWall& w : walls_) w.shear.resize(n, Vec3::Zero());
   velocity_eval_.resize(n);
   angular_eval_.resize(n);
   group_eval_.resize(groups_.size());
-  thread_force_.assign(threads_ > 1 ? threads_ - 1 : 0, std::vector<Vec3>(n));
-  thread_torque_.assign(threads_ > 1 ? threads_ - 1 : 0, std::vector<Vec3>(n));
+  thread_force_.assign(loop_threads_ - 1, std::vector<Vec3>(n));
+  thread_torque_.assign(loop_threads_ - 1, std::vector<Vec3>(n));
   rebuild_neighbours();
   if (pending_history_) apply_history();
   prepared_ = true;
@@ -150,10 +152,10 @@ void Simulation::rebuild_neighbours() {
   // Split particles into ranges of equal pair counts so threads share the pair work evenly.
   const std::size_t n = particles_.size();
   const auto& first = neighbours_.first;
-  thread_begin_.assign(threads_ + 1, n);
+  thread_begin_.assign(loop_threads_ + 1, n);
   thread_begin_[0] = 0;
-  for (int t = 1; t < threads_; ++t) {
-    const std::uint32_t target = static_cast<std::uint32_t>(neighbours_.pair_count() * t / threads_);
+  for (int t = 1; t < loop_threads_; ++t) {
+    const std::uint32_t target = static_cast<std::uint32_t>(neighbours_.pair_count() * t / loop_threads_);
     thread_begin_[t] = static_cast<std::size_t>(
         std::lower_bound(first.begin(), first.begin() + n, target) - first.begin());
   }
@@ -185,7 +187,7 @@ void Simulation::kick_drift() {
   const Vec3 g = settings_.gravity;
   const std::size_t n = p.size();
   double max_d2 = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : max_d2)
+#pragma omp parallel for num_threads(loop_threads_) schedule(static) reduction(max : max_d2)
   for (std::size_t i = 0; i < n; ++i) {
     const std::int32_t grp = p.group[i];
     if (grp < 0) {
@@ -292,12 +294,12 @@ void Simulation::add_contact_forces(double shear_dt) {
 
 void Simulation::add_pair_forces(double shear_dt) {
   ParticleArrays& p = particles_;
-  if (threads_ == 1) {
+  if (loop_threads_ == 1) {
     add_pair_forces_range(0, p.size(), p.force.data(), p.torque.data(), shear_dt);
     return;
   }
   const std::size_t n = p.size();
-#pragma omp parallel num_threads(threads_)
+#pragma omp parallel num_threads(loop_threads_)
   {
     const int t = omp_get_thread_num();
     Vec3* f = p.force.data();
@@ -312,7 +314,7 @@ void Simulation::add_pair_forces(double shear_dt) {
 #pragma omp barrier
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      for (int b = 0; b < threads_ - 1; ++b) {
+      for (int b = 0; b < loop_threads_ - 1; ++b) {
         p.force[i] += thread_force_[b][i];
         p.torque[i] += thread_torque_[b][i];
       }
@@ -333,7 +335,7 @@ void Simulation::add_wall_forces(double shear_dt) {
   for (PlaneWall& w : walls_) {
     const Vec3 nrm = w.normal;
     double fx = 0, fy = 0, fz = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : fx, fy, fz)
+#pragma omp parallel for num_threads(loop_threads_) schedule(static) reduction(+ : fx, fy, fz)
     for (std::size_t i = 0; i < n; ++i) {
       const double overlap = p.radius[i] - w.distance(p.position[i]);
       if (overlap < 0) {
@@ -392,7 +394,7 @@ void Simulation::finish_kick() {
   const double h = 0.5 * dt_;
   advance_group_velocities(h, time_);
   const std::size_t n = p.size();
-#pragma omp parallel for num_threads(threads_) schedule(static)
+#pragma omp parallel for num_threads(loop_threads_) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const std::int32_t grp = p.group[i];
     if (grp < 0) {
@@ -409,7 +411,7 @@ void Simulation::step() {
   kick_drift();
   add_contact_forces(dt_);
   if (!models_.empty()) {
-    StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_};
+    StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
     for (auto& m : models_) m->add_forces(ctx);
   }
   finish_kick();

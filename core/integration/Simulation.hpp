@@ -62,7 +62,7 @@ class Simulation {
 
   double time() const { return time_; }
   long long steps_done() const { return steps_; }
-  int threads() const { return threads_; }
+  int threads() const { return loop_threads_; }  // what the step loops use
 
   ParticleArrays& particles() { return particles_; }
   const ParticleArrays& particles() const { return particles_; }
@@ -134,7 +134,9 @@ class Simulation {
   std::vector<RigidGroup> groups_;
   std::vector<std::unique_ptr<StepModel>> models_;
 
-  int threads_ = 1;
+  static constexpr std::size_t kParallelParticles = 2048;
+  int threads_ = 1;       // as asked for
+  int loop_threads_ = 1;  // what the particle loops use: 1 below kParallelParticles
   bool prepared_ = false;
   bool forces_current_ = false;  // force/torque hold the forces of the current state
   double dt_ = 0;

@@ -14,6 +14,7 @@ struct StepContext {
   const Vec3& gravity;
   double time;  // time at the end of this step
   double dt;
+  int threads;  // OpenMP threads a model's particle loops may use (1 for small scenes)
 };
 
 // A part of the step loop that a scene declares (pore water, prescribed boundary forces, ...).

@@ -34,8 +34,21 @@ std::vector<std::string> ResultReader::names_in(const std::string& group) const 
 
 std::string ResultReader::case_text() const { return file_.read_string(result_layout::case_text); }
 
+std::vector<std::string> ResultReader::series_leaves(const std::string& group,
+                                                     const std::string& prefix) const {
+  std::vector<std::string> names;
+  for (const std::string& child : names_in(group)) {
+    const std::string path = group + "/" + child;
+    if (!file_.is_group(path)) continue;
+    if (file_.exists(path + "/time")) names.push_back(prefix + child);
+    else
+      for (std::string& leaf : series_leaves(path, prefix + child + "/")) names.push_back(std::move(leaf));
+  }
+  return names;
+}
+
 std::vector<std::string> ResultReader::series_names() const {
-  return names_in(result_layout::series);
+  return series_leaves(result_layout::series, "");
 }
 
 SeriesData ResultReader::series(const std::string& name) const {
@@ -55,7 +68,7 @@ SeriesData ResultReader::series(const std::string& name) const {
 }
 
 std::vector<std::string> ResultReader::cell_series_names() const {
-  return names_in(result_layout::cells);
+  return series_leaves(result_layout::cells, "");
 }
 
 CellSeriesData ResultReader::cell_series(const std::string& name) const {

@@ -60,6 +60,8 @@ class ResultReader {
 
  private:
   std::vector<std::string> names_in(const std::string& group) const;
+  // Names ("<stage>/<series>") of the groups under `group` that hold a "time" dataset.
+  std::vector<std::string> series_leaves(const std::string& group, const std::string& prefix) const;
 
   Hdf5File file_;
 };

@@ -19,11 +19,19 @@ struct ResultWriter::SeriesBuffer {
 
 namespace {
 
+// A name is one or more '/'-separated parts (a stage's series are "<stage>/<series>"); ','
+// separates the names in a series' "columns" attribute.
 void check_name(const std::string& what, const std::string& name) {
-  // '/' would nest groups; ',' separates the names in a series' "columns" attribute.
-  if (name.empty() || name.find_first_of("/,") != std::string::npos || name == "." || name == "..")
+  bool ok = !name.empty() && name.find(',') == std::string::npos;
+  for (std::size_t begin = 0; ok && begin <= name.size();) {
+    const std::size_t end = std::min(name.find('/', begin), name.size());
+    const std::string part = name.substr(begin, end - begin);
+    ok = !part.empty() && part != "." && part != "..";
+    begin = end + 1;
+  }
+  if (!ok)
     throw std::invalid_argument(what + " name '" + name +
-                                "' must be non-empty and must not contain '/' or ','");
+                                "' must be non-empty '/'-separated parts without ',', '.' or '..'");
 }
 
 static_assert(std::is_same_v<std::underlying_type_t<ParticleType>, std::uint8_t>,

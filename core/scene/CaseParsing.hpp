@@ -35,12 +35,12 @@ std::vector<StageSpec> parse_stages(const json& stages, const std::string& path,
 // A list of cells, each inside the grid. `grid` is nullopt when the domain has no cells; then
 // the list is refused unless the domain was invalid anyway (domain_valid false).
 std::vector<CellIndex> parse_cells(const json& cells, const std::string& path,
-                                   const std::optional<CellGrid>& grid, bool domain_valid,
+                                   const std::optional<CellGridSpec>& grid, bool domain_valid,
                                    CaseErrors& errors);
 
 // A water source in a cell; end_time defaults to default_end.
 std::optional<CellSource> parse_cell_source(const json& source, const std::string& path,
-                                            const std::optional<CellGrid>& grid,
+                                            const std::optional<CellGridSpec>& grid,
                                             bool domain_valid, double default_end,
                                             CaseErrors& errors);
 

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "core/stages/CaseScene.hpp"
+
 namespace liqdem {
 
 void run_boiling_stage(StageRun& run, const StageSpec& stage, const BoilingLoading& loading) {

@@ -1,5 +1,7 @@
 #include "core/stages/CaseScene.hpp"
 
+#include "core/geometry/LatticePacking.hpp"
+
 #include <stdexcept>
 
 namespace liqdem {

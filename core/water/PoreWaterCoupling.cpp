@@ -31,7 +31,7 @@ void PoreWaterCoupling::add_forces(StepContext& ctx) {
   const Vec3 buoyancy_per_volume = g > 0.0 ? Vec3(-grid_.parameters().unit_weight / g * ctx.gravity) : Vec3::Zero();
   const ParticleCellShares& shares = grid_.particle_shares();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for num_threads(ctx.threads) schedule(static)
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     Vec3 f = Vec3::Zero();
     double inside = 0.0;

@@ -147,15 +147,17 @@ TEST(Assembly, SpheresTouchAcrossThePeriodicFace) {
   EXPECT_LT(sim.particles().velocity[1].x(), 0);
 }
 
+// 13^3 = 2197 particles: enough that the step loops really run on two threads.
 std::vector<Vec3> settle_positions(int threads) {
-  const Vec3 lo(0, 0, 0), hi(0.012, 0.012, 0.03);
+  const Vec3 lo(0, 0, 0), hi(0.024, 0.024, 0.03);
   SimulationSettings s;
   s.threads = threads;
   ContactParameters c = elastic(0.5);
   c.damping_ratio = 0.2;
-  Simulation sim(Domain{lo, hi, true}, random_gas(7, lo, hi, 0.8e-3, 0.1, 11), c,
+  Simulation sim(Domain{lo, hi, true}, random_gas(13, lo, hi, 0.8e-3, 0.1, 11), c,
                  box_walls(lo, hi, false), s);
-  sim.run(3000);
+  sim.run(1000);
+  EXPECT_EQ(sim.threads(), threads);
   return sim.particles().position;
 }
 

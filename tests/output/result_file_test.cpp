@@ -65,12 +65,16 @@ TEST(ResultFile, SeriesAppendedInChunksReadBack) {
     EXPECT_THROW(out.declare_series("plate", {{"x", "m"}}), std::invalid_argument);
     EXPECT_THROW(out.declare_series("bad", {{"time", "s"}}), std::invalid_argument);
     EXPECT_THROW(out.declare_series("bad", {{"a,b", "m"}}), std::invalid_argument);
-    EXPECT_THROW(out.declare_series("a/b", {{"x", "m"}}), std::invalid_argument);
+    EXPECT_THROW(out.declare_series("a//b", {{"x", "m"}}), std::invalid_argument);
+    EXPECT_THROW(out.declare_series("a/../b", {{"x", "m"}}), std::invalid_argument);
+    out.declare_series("shear/ru", {{"ru", "1"}});  // a stage's series nest under its name
+    out.append_series("shear/ru", 0.0, std::vector<double>{0.5});
     out.close();
   }
   const ResultReader in(file);
   EXPECT_EQ(in.case_text(), "{\"stages\": []}");
-  ASSERT_EQ(in.series_names(), std::vector<std::string>{"plate"});
+  ASSERT_EQ(in.series_names(), (std::vector<std::string>{"plate", "shear/ru"}));
+  EXPECT_EQ(in.series("shear/ru").columns[0].values, std::vector<double>{0.5});
   const auto plate = in.series("plate");
   ASSERT_EQ(plate.time.size(), 11u);
   ASSERT_EQ(plate.columns.size(), 2u);

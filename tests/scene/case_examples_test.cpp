@@ -50,7 +50,7 @@ TEST(CaseExamples, TorsionLooseCarriesItsValues) {
   ASSERT_TRUE(s.water);
   EXPECT_EQ(s.water->update, WaterUpdate::Implicit);
   ASSERT_EQ(s.walls.size(), 3u);
-  EXPECT_EQ(s.walls[2].face, DomainFace::Base);
+  EXPECT_EQ(s.walls[2].face, DomainFace::ZLow);
   EXPECT_EQ(s.walls[2].normal, Vec3(0, 0, 1));
   EXPECT_EQ(s.walls[1].normal, Vec3(0, -1, 0));
   EXPECT_DOUBLE_EQ(s.walls[1].point.y(), 0.03);
@@ -64,7 +64,7 @@ TEST(CaseExamples, TorsionLooseCarriesItsValues) {
   const auto pack_water = stage_water(c, pack);
   ASSERT_TRUE(pack_water);
   EXPECT_DOUBLE_EQ(pack_water->bulk_modulus, 2e6);
-  EXPECT_EQ(pack_water->drained_faces, std::vector<DomainFace>{DomainFace::Top});
+  EXPECT_EQ(pack_water->drained_faces, std::vector<DomainFace>{DomainFace::ZHigh});
   EXPECT_DOUBLE_EQ(pack_water->unit_weight, 9810);  // not overridden
 
   const StageSpec& shear = c.stages[1];

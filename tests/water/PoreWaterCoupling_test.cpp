@@ -35,7 +35,7 @@ Domain box(const Vec3& hi, bool periodic_x) {
 
 void step(PoreWaterCoupling& model, ParticleArrays& p, const Domain& d, double dt) {
   for (auto& f : p.force) f.setZero();
-  StepContext ctx{p, d, gravity, 0.0, dt};
+  StepContext ctx{p, d, gravity, 0.0, dt, 1};
   model.add_forces(ctx);
 }
 
