@@ -193,7 +193,8 @@ void ResultWriter::append_cell_series(const std::string& name, double time,
 }
 
 std::size_t ResultWriter::write_snapshot(double time, const ParticleArrays& particles,
-                                         std::span<const std::size_t> selection) {
+                                         std::span<const std::size_t> selection,
+                                         const std::string& stage) {
   for (const auto i : selection)
     if (i >= particles.size())
       throw std::invalid_argument("snapshot selection names particle " + std::to_string(i) +
@@ -215,6 +216,7 @@ std::size_t ResultWriter::write_snapshot(double time, const ParticleArrays& part
   }
   file_.set_attribute(group, "time", time);
   file_.set_attribute(group, "count", static_cast<std::int64_t>(count));
+  if (!stage.empty()) file_.set_attribute(group, "stage", stage);
   ++snapshots_;
   if (options_.write_xdmf) {
     if (!xdmf_)

@@ -55,9 +55,11 @@ class ResultWriter {
   void append_cell_series(const std::string& name, double time, std::span<const double> values);
 
   // /snapshots/<k> with k = 000000, 000001, ...; selection (particle indices) writes only those
-  // particles and an "index" dataset naming them. Returns k.
+  // particles and an "index" dataset naming them; a stage name goes in the "stage"
+  // attribute. Returns k.
   std::size_t write_snapshot(double time, const ParticleArrays& particles,
-                             std::span<const std::size_t> selection = {});
+                             std::span<const std::size_t> selection = {},
+                             const std::string& stage = {});
 
   // /final; a second call replaces the first (a checkpoint), the file does not shrink.
   void write_final_state(const RestartState& state);

@@ -120,11 +120,11 @@ void StageRecorder::sample(double stage_time) {
   const SnapshotSpec& snap = *rec.snapshots;
   if (snap.interval) {
     if (stage_time + 1e-12 >= next_snapshot_time_) {
-      run_.out.write_snapshot(run_.sim.time(), run_.sim.particles(), snapshot_subset_);
+      run_.out.write_snapshot(run_.sim.time(), run_.sim.particles(), snapshot_subset_, stage_.name);
       next_snapshot_time_ += *snap.interval;
     }
   } else if (next_snapshot_ < snap.times.size() && stage_time + 1e-12 >= snap.times[next_snapshot_]) {
-    run_.out.write_snapshot(run_.sim.time(), run_.sim.particles(), snapshot_subset_);
+    run_.out.write_snapshot(run_.sim.time(), run_.sim.particles(), snapshot_subset_, stage_.name);
     ++next_snapshot_;
   }
 }
