@@ -1,7 +1,7 @@
 #pragma once
 // Small result files shaped like the paper's three scenes (packing, torsion shear, boiling),
-// with records per stage (/series/<stage>/<series>, /cells/<stage>/<name>) as the stages write
-// them, for the plotting tests.
+// with records per stage (/series/<stage>/<series>, /cells/<stage>/<name>, snapshots with their
+// stage) written through ResultWriter as the stages write them, for the plotting tests.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,8 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "core/output/Hdf5File.hpp"
-#include "core/output/ResultLayout.hpp"
 #include "core/output/ResultWriter.hpp"
 
 namespace liqdem::test {
@@ -21,41 +19,33 @@ struct ColumnData {
   std::vector<double> values;
 };
 
-// ResultWriter takes one-level series names; the stage level is written the same way by hand
-// (a group with "columns", a "time" dataset in s and one dataset per column with "units").
-inline void write_stage_series(Hdf5File& file, const std::string& stage, const std::string& name,
-                               const std::vector<double>& time,
+// /series/<stage>/<name>, one row per time.
+inline void write_stage_series(ResultWriter& writer, const std::string& stage,
+                               const std::string& name, const std::vector<double>& time,
                                const std::vector<ColumnData>& columns) {
-  const std::string group = std::string(result_layout::series) + "/" + stage + "/" + name;
-  file.create_group(group);
-  std::string listed;
-  for (const auto& c : columns) listed += (listed.empty() ? "" : ",") + c.name;
-  file.set_attribute(group, "columns", listed);
-  file.write<double>(group + "/time", time);
-  file.set_attribute(group + "/time", "units", std::string("s"));
-  for (const auto& c : columns) {
-    file.write<double>(group + "/" + c.name, c.values);
-    file.set_attribute(group + "/" + c.name, "units", c.units);
+  const std::string series = stage + "/" + name;
+  std::vector<SeriesColumn> declared;
+  for (const auto& c : columns) declared.push_back({c.name, c.units});
+  writer.declare_series(series, declared);
+  for (std::size_t t = 0; t < time.size(); ++t) {
+    std::vector<double> row;
+    for (const auto& c : columns) row.push_back(c.values.at(t));
+    writer.append_series(series, time[t], row);
   }
 }
 
-// values(t, c) for every time and cell.
+// /cells/<stage>/<name> with value(t, c) for every time and cell.
 template <class Value>
-void write_stage_cells(Hdf5File& file, const std::string& stage, const std::string& name,
+void write_stage_cells(ResultWriter& writer, const std::string& stage, const std::string& name,
                        const std::vector<CellIndex>& cells, const std::string& units,
                        const std::vector<double>& time, Value value) {
-  const std::string group = std::string(result_layout::cells) + "/" + stage + "/" + name;
-  std::vector<std::int32_t> flat;
-  for (const auto& c : cells) flat.insert(flat.end(), c.begin(), c.end());
-  std::vector<double> values;
-  for (const double t : time)
-    for (std::size_t c = 0; c < cells.size(); ++c) values.push_back(value(t, c));
-  file.write<std::int32_t>(group + "/cells", std::span<const std::int32_t>(flat),
-                           {cells.size(), 3});
-  file.write<double>(group + "/time", time);
-  file.write<double>(group + "/values", std::span<const double>(values),
-                     {time.size(), cells.size()});
-  file.set_attribute(group + "/values", "units", units);
+  const std::string series = stage + "/" + name;
+  writer.declare_cell_series(series, cells, units);
+  for (const double t : time) {
+    std::vector<double> row;
+    for (std::size_t c = 0; c < cells.size(); ++c) row.push_back(value(t, c));
+    writer.append_cell_series(series, t, row);
+  }
 }
 
 inline std::vector<double> times(double from, double to, double step) {
@@ -80,20 +70,20 @@ inline std::string example_case(const std::string& name) {
 
 // Packing into water (paper Fig. 3): pore pressure rises while grains fall, then dissipates;
 // the void ratio falls to its packed value.
-inline void write_packing_records(Hdf5File& file, const std::string& stage) {
+inline void write_packing_records(ResultWriter& writer, const std::string& stage) {
   const auto t = times(0.0, 0.5, 0.01);
-  write_stage_cells(file, stage, "excess_pore_pressure", {{3, 2, 0}, {3, 2, 1}, {3, 2, 2}}, "Pa", t,
+  write_stage_cells(writer, stage, "excess_pore_pressure", {{3, 2, 0}, {3, 2, 1}, {3, 2, 2}}, "Pa", t,
                     [](double s, std::size_t c) {
                       return 400.0 * (3.0 - c) / 3.0 * (s / 0.08) * std::exp(1.0 - s / 0.08);
                     });
   write_stage_cells(
-      file, stage, "void_ratio", {{3, 2, 0}, {3, 2, 1}, {3, 2, 2}}, "1", t,
+      writer, stage, "void_ratio", {{3, 2, 0}, {3, 2, 1}, {3, 2, 2}}, "1", t,
       [](double s, std::size_t c) { return 0.7 + 0.02 * c + 0.9 * std::exp(-s / 0.1); });
-  write_stage_series(file, stage, "kinetic_energy", t,
+  write_stage_series(writer, stage, "kinetic_energy", t,
                      {{"kinetic_energy", "J",
                        map(t, [](double s) { return 1e-3 * (s / 0.05) * std::exp(-s / 0.05); })}});
   write_stage_series(
-      file, stage, "bed_height", t,
+      writer, stage, "bed_height", t,
       {{"bed_height", "m", map(t, [](double s) { return 0.06 + 0.04 * std::exp(-s / 0.1); })}});
 }
 
@@ -124,38 +114,38 @@ inline double plate_displacement(double t) {
 
 // Undrained strain-controlled cyclic shear of a loose specimen (paper Fig. 5): ru builds up,
 // the effective stress and the shear-stress amplitude decay.
-inline void write_shear_records(Hdf5File& file, const std::string& stage) {
+inline void write_shear_records(ResultWriter& writer, const std::string& stage) {
   const auto t = times(shear_start, shear_start + 0.4, 0.001);
   const auto ru = [](double s) { return 0.97 * (1.0 - std::exp(-(s - shear_start) / 0.1)); };
-  write_stage_series(file, stage, "shear_displacement", t,
+  write_stage_series(writer, stage, "shear_displacement", t,
                      {{"shear_displacement", "m", map(t, plate_displacement)}});
-  write_stage_series(file, stage, "shear_strain", t,
+  write_stage_series(writer, stage, "shear_strain", t,
                      {{"shear_strain", "1",
                        map(t, [](double s) { return plate_displacement(s) / plate_height; })}});
   write_stage_series(
-      file, stage, "shear_stress", t,
+      writer, stage, "shear_stress", t,
       {{"shear_stress", "Pa", map(t, [&](double s) {
           return 20000.0 * (1.0 - ru(s)) *
                  std::sin(2.0 * std::numbers::pi * shear_frequency * (s - shear_start) + 0.3);
         })}});
-  write_stage_series(file, stage, "pore_pressure_ratio", t, {{"ru", "1", map(t, ru)}});
-  write_stage_series(file, stage, "effective_normal_stress", t,
+  write_stage_series(writer, stage, "pore_pressure_ratio", t, {{"ru", "1", map(t, ru)}});
+  write_stage_series(writer, stage, "effective_normal_stress", t,
                      {{"effective_normal_stress", "Pa",
                        map(t, [&](double s) { return 50000.0 * (1.0 - ru(s)); })}});
-  write_stage_series(file, stage, "plate_position", t,
+  write_stage_series(writer, stage, "plate_position", t,
                      {{"x", "m", map(t, [](double s) { return 0.02 + plate_displacement(s); })},
                       {"z", "m", map(t, [&](double s) { return 0.022 - 0.001 * ru(s); })}});
 }
 
 // Water injected below the middle of the bed (paper Fig. 7): pore pressure and void ratio rise
 // most in the injected cell; the selected particles above it are lifted.
-inline void write_boiling_records(Hdf5File& file, const std::string& stage) {
+inline void write_boiling_records(ResultWriter& writer, const std::string& stage) {
   const auto t = times(0.5, 1.5, 0.01);
   const std::vector<CellIndex> cells{{3, 3, 1}, {3, 3, 2}, {1, 3, 1}};
   const auto rise = [](double s) { return 1.0 - std::exp(-(s - 0.5) / 0.2); };
-  write_stage_cells(file, stage, "excess_pore_pressure", cells, "Pa", t,
+  write_stage_cells(writer, stage, "excess_pore_pressure", cells, "Pa", t,
                     [&](double s, std::size_t c) { return 2000.0 * rise(s) / (1.0 + 2.0 * c); });
-  write_stage_cells(file, stage, "void_ratio", cells, "1", t,
+  write_stage_cells(writer, stage, "void_ratio", cells, "1", t,
                     [&](double s, std::size_t c) { return 0.7 + 0.5 * rise(s) / (1.0 + 2.0 * c); });
 }
 
@@ -171,53 +161,36 @@ inline ParticleArrays boiling_particles(double t) {
   return p;
 }
 
-inline void mark_snapshot_stage(Hdf5File& file, std::size_t k, const std::string& stage) {
-  file.set_attribute(result_layout::snapshot_group(k), "stage", stage);
-}
-
 // pack + shear, as examples/torsion_loose.json records them, with plate snapshots.
 inline void write_torsion_result(const std::filesystem::path& path, bool with_snapshots = true) {
-  std::size_t snapshots = 0;
-  {
-    ResultWriter writer(path);
-    writer.write_case(example_case("torsion_loose.json"));
-    if (with_snapshots)
-      for (const double t : {0.5, 0.525, 0.55}) {
-        writer.write_snapshot(t, torsion_particles(plate_displacement(t)));
-        ++snapshots;
-      }
-    writer.close();
-  }
-  Hdf5File file(path, Hdf5File::Access::ReadWrite);
-  for (std::size_t k = 0; k < snapshots; ++k) mark_snapshot_stage(file, k, "shear");
-  write_packing_records(file, "pack");
-  write_shear_records(file, "shear");
+  ResultWriter writer(path);
+  writer.write_case(example_case("torsion_loose.json"));
+  if (with_snapshots)
+    for (const double t : {0.5, 0.525, 0.55})
+      writer.write_snapshot(t, torsion_particles(plate_displacement(t)), {}, "shear");
+  write_packing_records(writer, "pack");
+  write_shear_records(writer, "shear");
+  writer.close();
 }
 
 // pack + inject, as examples/boiling.json records them, with snapshots of selected particles.
 inline void write_boiling_result(const std::filesystem::path& path) {
-  {
-    ResultWriter writer(path);
-    writer.write_case(example_case("boiling.json"));
-    const std::vector<std::size_t> all{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
-    for (const double t : {0.5, 1.0, 1.5}) writer.write_snapshot(t, boiling_particles(t), all);
-    writer.close();
-  }
-  Hdf5File file(path, Hdf5File::Access::ReadWrite);
-  for (std::size_t k = 0; k < 3; ++k) mark_snapshot_stage(file, k, "inject");
-  write_packing_records(file, "pack");
-  write_boiling_records(file, "inject");
+  ResultWriter writer(path);
+  writer.write_case(example_case("boiling.json"));
+  const std::vector<std::size_t> all{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+  for (const double t : {0.5, 1.0, 1.5})
+    writer.write_snapshot(t, boiling_particles(t), all, "inject");
+  write_packing_records(writer, "pack");
+  write_boiling_records(writer, "inject");
+  writer.close();
 }
 
 // Only a packing stage (examples/packing_loose.json).
 inline void write_packing_result(const std::filesystem::path& path) {
-  {
-    ResultWriter writer(path);
-    writer.write_case(example_case("packing_loose.json"));
-    writer.close();
-  }
-  Hdf5File file(path, Hdf5File::Access::ReadWrite);
-  write_packing_records(file, "pack");
+  ResultWriter writer(path);
+  writer.write_case(example_case("packing_loose.json"));
+  write_packing_records(writer, "pack");
+  writer.close();
 }
 
 }  // namespace liqdem::test

@@ -8,6 +8,9 @@
 #include <optional>
 
 #include "core/output/FigurePlotter.hpp"
+#include "core/output/ResultReader.hpp"
+#include "core/output/figures/ResultFigures.hpp"
+#include "core/scene/CaseRun.hpp"
 #include "core/output/figures/GnuplotProcess.hpp"
 #include "tests/output/ScratchDir.hpp"
 #include "tests/plot/SyntheticResults.hpp"
@@ -134,6 +137,35 @@ TEST(PlotResult, PackingOnlyResultDrawsOnlyFig3AmongThePaperPanels) {
     EXPECT_TRUE(is_png(entry.path())) << entry.path();
   }
   EXPECT_EQ(files, written.size());
+}
+
+// The real packing stage, 288 elements for 0.02 s, plotted: its records are what Fig. 3 needs.
+TEST(PlotResult, RealPackingRunGivesFig3) {
+  SKIP_WITHOUT_GNUPLOT();
+  test::ScratchDir dir;
+  std::ifstream in(std::filesystem::path(LIQDEM_SOURCE_DIR) / "tests/scene/data/packing_small.json");
+  auto case_json = nlohmann::json::parse(in);
+  auto& end = case_json["stages"][0]["end"];
+  end["time"] = 0.02;
+  end.erase("settling");  // its min_time (0.05 s) lies past the shortened end
+  RunOptions options;
+  options.result_file = dir / "r.h5";
+  run_case(case_json, options);
+
+  const auto written = plot_result(dir / "r.h5", dir / "figures", FigureFormat::Png);
+  EXPECT_EQ(file_names(written),
+            (std::vector<std::string>{"pack_fig3a_excess_pore_pressure.png",
+                                      "pack_fig3b_void_ratio.png", "pack_bed_height.png",
+                                      "pack_kinetic_energy.png", "pack_porosity.png"}));
+  for (const auto& file : written) EXPECT_TRUE(is_png(file)) << file;
+  // One line per recorded cell, one point per record: every 0.005 s from 0 to 0.02 s inclusive,
+  // as the stage counts its steps up to (not short of) its end time.
+  const auto figures = result_figures(ResultReader(dir / "r.h5"));
+  const auto& pressure = figures.at(0).panels.at(0);
+  ASSERT_EQ(pressure.curves.size(), 2u);
+  EXPECT_EQ(pressure.curves[0].title, "(j,k,l) = (2,2,1)");  // our cell (1,1,0)
+  EXPECT_EQ(pressure.curves[0].x.size(), 5u);
+  EXPECT_EQ(pressure.curves[0].x.front(), 0.0);
 }
 
 TEST(PlotResult, MissingFileIsNamed) {

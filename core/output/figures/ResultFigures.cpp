@@ -38,29 +38,19 @@ std::string axis_label(const std::string& quantity, const std::string& units,
   return quantity + " (" + (units == "1" ? "-" : units) + ")";
 }
 
-// A stage level is a group without the series' "columns" attribute (or, under /cells, without
-// a "values" dataset); the files' own records sit one level below it.
+// The stage of a record is its name up to the last '/' ("pack/void_ratio" -> "pack"); a name
+// without '/' was written without a stage level.
+std::string stage_of(const std::string& name) {
+  const auto slash = name.rfind('/');
+  return slash == std::string::npos ? std::string() : name.substr(0, slash);
+}
+
 std::map<std::string, StageRecords> records_by_stage(const ResultReader& reader) {
-  const Hdf5File& file = reader.file();
   std::map<std::string, StageRecords> stages;
-  for (const auto& name : reader.series_names()) {
-    const std::string group = std::string(result_layout::series) + "/" + name;
-    if (file.has_attribute(group, "columns")) {
-      stages[""].series.push_back(name);
-      continue;
-    }
-    for (const auto& child : file.children(group))
-      stages[name].series.push_back(name + "/" + child);
-  }
-  for (const auto& name : reader.cell_series_names()) {
-    const std::string group = std::string(result_layout::cells) + "/" + name;
-    if (file.exists(group + "/values")) {
-      stages[""].cell_series.push_back(name);
-      continue;
-    }
-    for (const auto& child : file.children(group))
-      stages[name].cell_series.push_back(name + "/" + child);
-  }
+  for (const auto& name : reader.series_names()) stages[stage_of(name)].series.push_back(name);
+  for (const auto& name : reader.cell_series_names())
+    stages[stage_of(name)].cell_series.push_back(name);
+  const Hdf5File& file = reader.file();
   for (std::size_t k = 0; k < reader.snapshot_count(); ++k) {
     const std::string group = result_layout::snapshot_group(k);
     stages[file.has_attribute(group, "stage") ? file.attribute_string(group, "stage") : ""]
