@@ -5,8 +5,11 @@
 
 namespace liqdem {
 
-ConfiningPressure::ConfiningPressure(double pressure) : pressure_(pressure) {
+ConfiningPressure::ConfiningPressure(double pressure) { set_pressure(pressure); }
+
+void ConfiningPressure::set_pressure(double pressure) {
   if (!(pressure >= 0)) throw std::invalid_argument("confining_pressure must be >= 0 Pa");
+  pressure_ = pressure;
 }
 
 void ConfiningPressure::add_forces(StepContext& ctx) {

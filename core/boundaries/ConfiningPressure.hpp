@@ -12,6 +12,7 @@ class ConfiningPressure : public StepModel {
   std::string name() const override { return "confining_pressure"; }
   void add_forces(StepContext& ctx) override;
   double pressure() const { return pressure_; }
+  void set_pressure(double pressure);
 
  private:
   double pressure_;

@@ -36,22 +36,28 @@ CellGrid make_grid(const ParticleArrays& p, const Domain& d, double cutoff) {
   if (d.periodic_x) {
     lo.x() = d.lo.x();
     hi.x() = d.hi.x();
+    if (d.length_x() < 3 * cutoff)
+      throw std::invalid_argument(
+          "domain: periodic x length " + std::to_string(d.length_x()) +
+          " m is below 3 x the neighbour cut-off (2 x largest radius + skin = " +
+          std::to_string(cutoff) + " m)");
   }
   CellGrid g{};
   g.origin = lo;
   const Vec3 extent = (hi - lo).cwiseMax(cutoff);
-  double cell = cutoff;
+  Vec3 cell = Vec3::Constant(cutoff);
+  // A periodic x direction keeps its cells (at least three); the others coarsen.
   const double max_cells = 2.0 * static_cast<double>(p.size()) + 27.0;
-  while ((extent / cell).array().floor().prod() > max_cells) cell *= 1.26;
-  for (int a = 0; a < 3; ++a) {
-    g.n[a] = std::max(1, static_cast<int>(std::floor(extent[a] / cell)));
-    g.inv_size[a] = g.n[a] / extent[a];
+  auto cells_along = [&](int a) { return std::floor(extent[a] / cell[a]); };
+  while ((extent.array() / cell.array()).floor().prod() > max_cells &&
+         (!d.periodic_x || cells_along(1) > 1 || cells_along(2) > 1)) {
+    if (!d.periodic_x) cell.x() *= 1.26;
+    cell.y() *= 1.26;
+    cell.z() *= 1.26;
   }
-  if (d.periodic_x && g.n[0] < 3) {
-    throw std::invalid_argument(
-        "domain: periodic x length " + std::to_string(d.length_x()) +
-        " m is below 3 x the neighbour cut-off (2 x largest radius + skin = " +
-        std::to_string(cutoff) + " m)");
+  for (int a = 0; a < 3; ++a) {
+    g.n[a] = std::max(1, static_cast<int>(std::floor(extent[a] / cell[a])));
+    g.inv_size[a] = g.n[a] / extent[a];
   }
   return g;
 }

@@ -20,12 +20,15 @@ void check_run_health(const Simulation& sim) {
       throw std::runtime_error(msg.str());
     }
   }
-  const double overlap = sim.max_overlap_ratio();
-  if (overlap > kMaxOverlapRatio) {
+  const Simulation::Overlap deepest = sim.deepest_overlap();
+  if (deepest.ratio > kMaxOverlapRatio) {
     std::ostringstream msg;
-    msg << "blow-up at step " << sim.steps_done() << " (t = " << sim.time()
-        << " s): an overlap reached " << overlap << " of the smaller radius (limit "
-        << kMaxOverlapRatio << "); the load is too large for the contact stiffness";
+    msg << "blow-up at step " << sim.steps_done() << " (t = " << sim.time() << " s): particle "
+        << deepest.i << " (type " << static_cast<int>(p.type[deepest.i]) << ") overlaps ";
+    if (deepest.j == Simulation::kWall) msg << "a wall";
+    else msg << "particle " << deepest.j << " (type " << static_cast<int>(p.type[deepest.j]) << ")";
+    msg << " by " << deepest.ratio << " of the smaller radius (limit " << kMaxOverlapRatio
+        << "); the load is too large for the contact stiffness or the time step";
     throw std::runtime_error(msg.str());
   }
 }

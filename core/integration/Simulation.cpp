@@ -483,11 +483,12 @@ std::size_t Simulation::contact_count() const {
   return count;
 }
 
-double Simulation::max_overlap_ratio() const {
+Simulation::Overlap Simulation::deepest_overlap() const {
   const std::vector<double>& r = particles_.radius;
-  double worst = 0;
+  Overlap worst;
   for_each_overlap([&](std::size_t i, std::size_t j, double overlap, const Vec3&) {
-    worst = std::max(worst, overlap / (j == kWall ? r[i] : std::min(r[i], r[j])));
+    const double ratio = overlap / (j == kWall ? r[i] : std::min(r[i], r[j]));
+    if (ratio > worst.ratio) worst = {ratio, i, j};
   });
   return worst;
 }

@@ -45,6 +45,9 @@ class Simulation {
              std::vector<PlaneWall> walls, SimulationSettings settings);
 
   void add_model(std::unique_ptr<StepModel> model);
+  // Call after changing a model's parameters (a stage's water): the stable time step and, when
+  // it is the default, the step itself are worked out again before the next step.
+  void models_changed() { prepared_ = false; }
   std::size_t add_group(RigidGroup group);
   void remove_groups();
   void remove_walls();
@@ -80,9 +83,16 @@ class Simulation {
   void restore_contact_history(ContactHistory history);
 
   EnergyBudget energy() const;
-  // Number of touching pairs (overlap > 0) and largest overlap / smaller radius.
+  // Number of touching pairs (overlap > 0), and the deepest overlap over the smaller radius
+  // with the particles involved (j == kWall for a wall).
+  static constexpr std::size_t kWall = static_cast<std::size_t>(-1);
+  struct Overlap {
+    double ratio = 0;
+    std::size_t i = 0, j = 0;
+  };
   std::size_t contact_count() const;
-  double max_overlap_ratio() const;
+  Overlap deepest_overlap() const;
+  double max_overlap_ratio() const { return deepest_overlap().ratio; }
 
  private:
   void prepare();
@@ -96,7 +106,6 @@ class Simulation {
 
   // Calls f(i, j, overlap, shear) for every touching pair and, with j == kWall, every particle
   // touching a wall.
-  static constexpr std::size_t kWall = static_cast<std::size_t>(-1);
   template <class Visit>
   void for_each_overlap(Visit&& f) const {
     const ParticleArrays& p = particles_;

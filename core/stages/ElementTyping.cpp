@@ -1,6 +1,8 @@
 #include "core/stages/ElementTyping.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <stdexcept>
 
 namespace liqdem {
@@ -30,6 +32,22 @@ TypedElements assign_torsion_types(ParticleArrays& p, const TorsionTyping& t) {
   if (out.plate.empty())
     throw std::invalid_argument("torsion typing: no element lies above the plate level; lower plate_level");
   return out;
+}
+
+double bed_surface_height(const ParticleArrays& p, double base_z, double bin) {
+  std::map<std::pair<long, long>, double> top;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::pair<long, long> column{std::lround(std::floor(p.position[i].x() / bin)),
+                                       std::lround(std::floor(p.position[i].y() / bin))};
+    const double z = p.position[i].z() + p.radius[i];
+    auto [it, fresh] = top.emplace(column, z);
+    if (!fresh) it->second = std::max(it->second, z);
+  }
+  std::vector<double> heights;
+  for (const auto& [column, z] : top) heights.push_back(z);
+  if (heights.empty()) return 0.0;
+  std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+  return heights[heights.size() / 2] - base_z;
 }
 
 double bed_height(const ParticleArrays& p, double base_z) {

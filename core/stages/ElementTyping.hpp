@@ -26,4 +26,9 @@ TypedElements assign_torsion_types(ParticleArrays& particles, const TorsionTypin
 // Height of the packed bed: the highest particle top above the base.
 double bed_height(const ParticleArrays& particles, double base_z);
 
+// Height of the bed's surface above the base: the median over columns (square bins of `bin`
+// across x-y) of the highest particle top in each. Unlike bed_height, one grain resting on top
+// does not move it.
+double bed_surface_height(const ParticleArrays& particles, double base_z, double bin);
+
 }  // namespace liqdem

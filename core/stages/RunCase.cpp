@@ -21,7 +21,10 @@ double stage_duration(const StageSpec& s) {
 
 void run_stage(StageRun& run, const StageSpec& stage) {
   if (run.water)
-    if (auto w = stage_water(run.description, stage)) apply_stage_water(*run.water, *w);
+    if (auto w = stage_water(run.description, stage)) {
+      apply_stage_water(*run.water, *w);
+      run.sim.models_changed();
+    }
   std::visit(
       [&](const auto& loading) {
         using L = std::decay_t<decltype(loading)>;

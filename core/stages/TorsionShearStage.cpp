@@ -53,7 +53,8 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   Simulation& sim = run.sim;
   const Domain& d = sim.domain();
   const double base_z = d.lo.z();
-  const double packed_height = bed_height(sim.particles(), base_z);
+  const double d_max = 2 * *std::max_element(sim.particles().radius.begin(), sim.particles().radius.end());
+  const double packed_height = bed_surface_height(sim.particles(), base_z, 2 * d_max);
   TorsionTyping typing;
   typing.base_z = base_z;
   typing.plate_level = base_z + load.plate_level * packed_height;
@@ -61,13 +62,21 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   typing.y_hi = d.hi.y();
   typing.tolerance = load.touch_tolerance;
   const TypedElements typed = assign_torsion_types(sim.particles(), typing);
+  // A plate that does not cover the specimen would push single grains into it.
+  const double plate_cover = typed.plate.size() * d_max * d_max / (d.size().x() * d.size().y());
+  if (plate_cover < 0.5)
+    throw std::invalid_argument("stage '" + stage.name + "': only " + std::to_string(typed.plate.size()) +
+                                " elements lie above the plate level, too few to cover the specimen; "
+                                "lower plate_level (now " + std::to_string(load.plate_level) + ")");
 
   // The y walls give way to the cell pressures; the base wall stays under the fixed base.
   std::vector<PlaneWall> kept;
   for (PlaneWall& w : sim.walls())
     if (std::abs(w.normal.y()) < 0.5) kept.push_back(std::move(w));
   sim.walls() = std::move(kept);
-  sim.add_model(std::make_unique<ConfiningPressure>(load.confining_pressure));
+  auto confining = std::make_unique<ConfiningPressure>(0.0);
+  ConfiningPressure& cell_pressure = *confining;
+  sim.add_model(std::move(confining));
 
   sim.remove_groups();
   sim.add_group(RigidGroup::fixed("base", typed.base));
@@ -76,7 +85,11 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   RigidGroup plate;
   plate.name = "loading_plate";
   plate.members = typed.plate;
-  plate.external_force = Vec3(0, 0, -load.vertical_stress * area);
+  // The stresses rise linearly over the first half of the consolidation: applied at once they
+  // would slam the light plate into the bed.
+  const double t_load = sim.time();
+  const double ramp = 0.5 * load.consolidation_time;
+  auto load_fraction = [=](double t) { return ramp > 0 ? std::min(1.0, (t - t_load) / ramp) : 1.0; };
   const double t_cycles = sim.time() + load.consolidation_time;
   const double f = load.control.frequency;
   const bool strain_control = std::holds_alternative<StrainControl>(load.control.mode);
@@ -160,9 +173,12 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   StageRecorder recorder(run, stage, probe);
   const double dt = sim.time_step();
   const double ran = run_stage_steps(run, recorder, torsion_shear_duration(load), [&](double) {
-    const RigidGroup& g = sim.groups()[plate_group];
+    RigidGroup& g = sim.groups()[plate_group];
     displacement += g.velocity.x() * dt;
     plate_dz += g.velocity.z() * dt;
+    const double fraction = load_fraction(sim.time());
+    g.external_force.z() = -fraction * load.vertical_stress * area;
+    cell_pressure.set_pressure(fraction * load.confining_pressure);
     if (!cycling && sim.time() >= t_cycles) start_cycles();
     if (!strain_control && cycling)
       sim.groups()[plate_group].external_force.x() = tau_amp * area * std::sin(kTwoPi * f * (sim.time() - t_cycles));
