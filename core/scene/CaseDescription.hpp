@@ -258,6 +258,10 @@ class CaseInvalid : public std::invalid_argument {
   std::vector<CaseError> errors_;
 };
 
+// Parses case text. Throws CaseInvalid for invalid JSON (the message gives line and column) and
+// for a key repeated within one object (plain JSON parsers keep only the last, silently).
+nlohmann::json read_case_text(std::string_view text);
+
 // Checks the whole case and returns its typed form; throws CaseInvalid with all errors.
 CaseDescription parse_case(const nlohmann::json& case_json, const CaseLimits& limits = {});
 

@@ -76,6 +76,9 @@ EndCondition parse_end(const json& v, const std::string& path, const StageContex
     c.min_time = sr.number("min_time", non_negative("s"), Need::Optional, "").value_or(0.0);
     if (ctx.type != StageType::Packing && ctx.type != StageType::Hold)
       r.error("settling", "a settling criterion ends only packing and hold stages");
+    else if (ctx.scene.gravity.norm() == 0)
+      r.error("settling", "the settling criterion compares kinetic energy with weight, and "
+                          "/scene/gravity is zero");
     else if (sr.is_object())
       end.settling = c;
   }

@@ -5,16 +5,23 @@
 #include <fstream>
 #include <vector>
 
+#include <iterator>
+#include <string>
+
 #include <nlohmann/json.hpp>
+
+#include "core/scene/CaseDescription.hpp"
 
 namespace liqdem::test {
 
 inline std::filesystem::path source_dir() { return LIQDEM_SOURCE_DIR; }
 
+// Through read_case_text, so a shipped file with a repeated key fails the tests.
 inline nlohmann::json read_json(const std::filesystem::path& p) {
   std::ifstream in(p);
   if (!in) throw std::runtime_error("cannot open " + p.string());
-  return nlohmann::json::parse(in);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return read_case_text(text);
 }
 
 inline std::vector<std::filesystem::path> json_files(const std::filesystem::path& dir) {

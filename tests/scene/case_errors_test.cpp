@@ -181,6 +181,8 @@ const Malformed kMalformed[] = {
     {"settling in a boiling stage", B,
      R"([{"op":"add","path":"/stages/1/end/settling","value":{}}])", "/stages/1/end/settling",
      "ends only packing and hold"},
+    {"settling without gravity", T, R"([{"op":"add","path":"/scene/gravity","value":[0,0,0]}])",
+     "/stages/0/end/settling", "/scene/gravity is zero"},
     {"end in a torsion stage", T, R"([{"op":"add","path":"/stages/1/end","value":{"time":1}}])",
      "/stages/1/end", "unknown key \"end\""},
     {"porosity above 1", T,
@@ -345,6 +347,44 @@ TEST(CaseErrors, EveryErrorIsReportedAtOnce) {
     const std::invalid_argument& base = e;
     EXPECT_NE(std::string(base.what()).find("invalid case (6 errors)"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace liqdem
+
+namespace liqdem {
+namespace {
+
+std::vector<CaseError> text_errors(std::string_view text) {
+  try {
+    read_case_text(text);
+  } catch (const CaseInvalid& e) {
+    return e.errors();
+  }
+  return {};
+}
+
+TEST(CaseText, RepeatedKeysAreErrorsWithTheirPointer) {
+  const auto errors = text_errors(R"({"stages": [{"type": "hold"}, {"name": "a", "name": "b"}],
+                                      "scene": {"x": 1, "x": 2}})");
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0].path, "/stages/1/name");
+  EXPECT_NE(errors[0].message.find("appears twice"), std::string::npos);
+  EXPECT_EQ(errors[1].path, "/scene/x");
+}
+
+TEST(CaseText, SyntaxErrorGivesLineAndColumn) {
+  const auto errors = text_errors("{\n  \"scene\": {,}\n}");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].path, "");
+  EXPECT_NE(errors[0].message.find("not valid JSON: parse error at line 2, column 13"),
+            std::string::npos)
+      << errors[0].message;
+}
+
+TEST(CaseText, ValidTextParsesUnchanged) {
+  const std::string text = R"({"a": [1, {"b": [2, 3]}, {"b": 4}], "c": {"b": 5}})";
+  EXPECT_EQ(read_case_text(text), nlohmann::json::parse(text));
 }
 
 }  // namespace
