@@ -11,7 +11,8 @@ namespace {
 std::string summarize(const std::vector<CaseError>& errors) {
   std::string out = "invalid case (" + std::to_string(errors.size()) +
                     (errors.size() == 1 ? " error)" : " errors)");
-  for (const CaseError& e : errors) out += "\n  " + (e.path.empty() ? "/" : e.path) + ": " + e.message;
+  for (const CaseError& e : errors)
+    out += "\n  " + (e.path.empty() ? "/" : e.path) + ": " + e.message;
   return out;
 }
 
@@ -26,12 +27,16 @@ std::optional<StartFrom> parse_start_from(const json& v, const std::string& path
     return std::nullopt;
   }
   if (result) {
-    if (result->empty()) r.error("result", "expected the path of an HDF5 result file, got \"\"");
-    else return ResultFileStart{*result};
+    if (result->empty())
+      r.error("result", "expected the path of an HDF5 result file, got \"\"");
+    else
+      return ResultFileStart{*result};
   }
   if (job) {
-    if (job->empty()) r.error("job", "expected a job id, got \"\"");
-    else return JobStart{*job};
+    if (job->empty())
+      r.error("job", "expected a job id, got \"\"");
+    else
+      return JobStart{*job};
   }
   return std::nullopt;
 }
@@ -47,8 +52,8 @@ CaseDescription parse_case_into(const json& case_json, const CaseLimits& limits,
   CaseDescription c;
   {
     ObjectReader r(case_json, "", "case", errors);
-    c.format_version = static_cast<int>(
-        r.integer("format_version", 1, 1, Need::Optional, "").value_or(1));
+    c.format_version =
+        static_cast<int>(r.integer("format_version", 1, 1, Need::Optional, "").value_or(1));
     c.name = r.string("name", Need::Optional, "").value_or("");
     c.description = r.string("description", Need::Optional, "").value_or("");
     const json* start = r.take("start_from");

@@ -30,8 +30,8 @@ using CellIndex = std::array<int, 3>;
 enum class DomainFace { XLo, XHi, YLo, YHi, Base, Top };
 
 struct CellGrid {
-  double cell_size = 0.0;      // m, edge of a cubic cell
-  std::array<int, 3> counts{}; // cells along x, y, z
+  double cell_size = 0.0;       // m, edge of a cubic cell
+  std::array<int, 3> counts{};  // cells along x, y, z
   bool contains(const CellIndex& c) const {
     for (int a = 0; a < 3; ++a)
       if (c[a] < 0 || c[a] >= counts[a]) return false;
@@ -40,19 +40,17 @@ struct CellGrid {
 };
 
 struct DomainSpec {
-  Domain box;                    // lo = 0, hi = size
-  std::optional<CellGrid> cells; // absent: the case needs no cell grid (dry, no cell records)
+  Domain box;                     // lo = 0, hi = size
+  std::optional<CellGrid> cells;  // absent: the case needs no cell grid (dry, no cell records)
 };
 
 // Elements on the corners of a 3-D lattice (the paper's initial grid).
 struct LatticeSpec {
-  std::array<int, 3> counts{}; // elements along x, y, z
-  Vec3 spacing = Vec3::Zero(); // m, between neighbouring corners
-  Vec3 origin = Vec3::Zero();  // m, centre of the first element
-  double jitter = 0.0;         // each corner moved by up to +- jitter x spacing per axis
-  std::int64_t count() const {
-    return std::int64_t{counts[0]} * counts[1] * counts[2];
-  }
+  std::array<int, 3> counts{};  // elements along x, y, z
+  Vec3 spacing = Vec3::Zero();  // m, between neighbouring corners
+  Vec3 origin = Vec3::Zero();   // m, centre of the first element
+  double jitter = 0.0;          // each corner moved by up to +- jitter x spacing per axis
+  std::int64_t count() const { return std::int64_t{counts[0]} * counts[1] * counts[2]; }
 };
 
 struct ParticleGeneration {
@@ -62,8 +60,8 @@ struct ParticleGeneration {
 };
 
 struct ParticleSpec {
-  double density = 0.0;                         // kg/m^3, grain density
-  std::optional<ParticleGeneration> generation; // absent when the case starts from a result
+  double density = 0.0;                          // kg/m^3, grain density
+  std::optional<ParticleGeneration> generation;  // absent when the case starts from a result
 };
 
 enum class WaterUpdate { Explicit, Implicit };
@@ -79,7 +77,7 @@ struct PrescribedPressure {
 struct CellSource {
   CellIndex cell{};
   std::variant<InflowRate, PrescribedPressure> drive;
-  double start_time = 0.0;                                     // s
+  double start_time = 0.0;                                    // s
   double end_time = std::numeric_limits<double>::infinity();  // s
 };
 
@@ -109,13 +107,13 @@ struct TimeStepSpec {
 struct SceneSpec {
   DomainSpec domain;
   ParticleSpec particles;
-  ContactParameters contact;             // stiffness, damping ratio (restitution converted), friction
+  ContactParameters contact;  // stiffness, damping ratio (restitution converted), friction
   std::optional<double> neighbour_skin;  // m; absent: the engine's 0.2 x mean diameter
   std::optional<WaterSpec> water;        // absent: a dry case, no water grid is built
   std::vector<WallSpec> walls;
-  Vec3 gravity{0.0, 0.0, -9.81};         // m/s^2
+  Vec3 gravity{0.0, 0.0, -9.81};  // m/s^2
   TimeStepSpec time_step;
-  int threads = 0;                       // 0: OpenMP's default; RunOptions::threads overrides
+  int threads = 0;  // 0: OpenMP's default; RunOptions::threads overrides
 };
 
 enum class StageType { Packing, TorsionShear, Boiling, Hold };
@@ -129,7 +127,7 @@ struct SettlingCriterion {
 };
 
 struct EndCondition {
-  double time = 0.0;                        // s, longest the stage runs (torsion: its loading)
+  double time = 0.0;  // s, longest the stage runs (torsion: its loading)
   std::optional<SettlingCriterion> settling;
 };
 
@@ -158,17 +156,17 @@ enum class CellSeries {
 };
 
 struct SnapshotSpec {
-  std::vector<double> times;     // s from the stage start, increasing; or
+  std::vector<double> times;       // s from the stage start, increasing; or
   std::optional<double> interval;  // s between snapshots
-  std::vector<CellIndex> cells;  // empty: every particle; else those whose centres lie in these
-                                 // cells at the stage start (Fig. 7c)
+  std::vector<CellIndex> cells;    // empty: every particle; else those whose centres lie in these
+                                   // cells at the stage start (Fig. 7c)
 };
 
 struct RecordSpec {
-  double interval = 1e-3;              // s between samples of series and cell series
+  double interval = 1e-3;  // s between samples of series and cell series
   std::vector<Series> series;
   std::vector<CellSeries> cell_series;
-  std::vector<CellIndex> cells;        // resolved: the stage's own or the water's record_cells
+  std::vector<CellIndex> cells;  // resolved: the stage's own or the water's record_cells
   std::optional<SnapshotSpec> snapshots;
 };
 
@@ -178,7 +176,7 @@ struct PorosityRange {
 };
 
 struct PackingLoading {
-  std::optional<double> friction;              // particle friction while packing
+  std::optional<double> friction;                  // particle friction while packing
   std::optional<PorosityRange> expected_porosity;  // the run fails when the packed bed is outside
 };
 
@@ -198,9 +196,9 @@ struct CyclicControl {
 enum class Drainage { Undrained, ConstantVolume };
 
 struct LiquefactionCriteria {
-  double pore_pressure_ratio = 0.95;     // ru at or above this
-  double double_amplitude_strain = 0.05; // or peak-to-peak shear strain in one cycle at or above
-  bool stop = false;                     // end the stage at liquefaction
+  double pore_pressure_ratio = 0.95;      // ru at or above this
+  double double_amplitude_strain = 0.05;  // or peak-to-peak shear strain in one cycle at or above
+  bool stop = false;                      // end the stage at liquefaction
 };
 
 struct TorsionShearLoading {

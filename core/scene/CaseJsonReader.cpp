@@ -11,9 +11,12 @@ std::string child_pointer(const std::string& parent, std::string_view key) {
   // RFC 6901: '~' becomes "~0" and '/' becomes "~1".
   std::string out = parent + "/";
   for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
@@ -80,8 +83,8 @@ std::optional<double> read_number(const json& v, const std::string& path, const 
 
 std::optional<long long> read_integer(const json& v, const std::string& path, long long lo,
                                       long long hi, CaseErrors& errors) {
-  const std::string expected = "expected an integer in [" + std::to_string(lo) + ", " +
-                               std::to_string(hi) + "]";
+  const std::string expected =
+      "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (v.is_number_unsigned()) {
     // nlohmann stores every non-negative integer literal as unsigned.
     const auto u = v.get<unsigned long long>();
@@ -96,8 +99,8 @@ std::optional<long long> read_integer(const json& v, const std::string& path, lo
     errors.add(path, expected + ", got " + std::to_string(i));
     return std::nullopt;
   }
-  errors.add(path, expected + ", got " +
-                       (v.is_number() ? format_number(v.get<double>()) : v.type_name()));
+  errors.add(
+      path, expected + ", got " + (v.is_number() ? format_number(v.get<double>()) : v.type_name()));
   return std::nullopt;
 }
 
@@ -107,8 +110,7 @@ std::optional<bool> read_boolean(const json& v, const std::string& path, CaseErr
   return std::nullopt;
 }
 
-std::optional<std::string> read_string(const json& v, const std::string& path,
-                                       CaseErrors& errors) {
+std::optional<std::string> read_string(const json& v, const std::string& path, CaseErrors& errors) {
   if (v.is_string()) return v.get<std::string>();
   errors.add(path, std::string("expected a string, got ") + v.type_name());
   return std::nullopt;
@@ -132,8 +134,10 @@ std::optional<Vec3> read_vec3(const json& v, const std::string& path, const Rang
   bool ok = true;
   for (int a = 0; a < 3; ++a) {
     const auto x = read_number(v[a], child_pointer(path, std::size_t(a)), range, errors);
-    if (x) out[a] = *x;
-    else ok = false;
+    if (x)
+      out[a] = *x;
+    else
+      ok = false;
   }
   return ok ? std::optional<Vec3>(out) : std::nullopt;
 }
@@ -151,8 +155,10 @@ std::optional<std::array<int, 3>> read_int3(const json& v, const std::string& pa
   for (int a = 0; a < 3; ++a) {
     const auto i = read_integer(v[a], child_pointer(path, std::size_t(a)), lo,
                                 std::numeric_limits<int>::max(), errors);
-    if (i) out[a] = static_cast<int>(*i);
-    else ok = false;
+    if (i)
+      out[a] = static_cast<int>(*i);
+    else
+      ok = false;
   }
   return ok ? std::optional<std::array<int, 3>>(out) : std::nullopt;
 }
@@ -193,9 +199,7 @@ ObjectReader::~ObjectReader() {
       errors_.add(path_of(key), "internal error: the parser accepts this key but did not read it");
 }
 
-bool ObjectReader::has(std::string_view key) const {
-  return object_ && object_->contains(key);
-}
+bool ObjectReader::has(std::string_view key) const { return object_ && object_->contains(key); }
 
 const json* ObjectReader::take(std::string_view key) {
   if (std::find(accepted_->begin(), accepted_->end(), key) == accepted_->end())

@@ -65,8 +65,7 @@ std::optional<double> read_number(const json& v, const std::string& path, const 
 std::optional<long long> read_integer(const json& v, const std::string& path, long long lo,
                                       long long hi, CaseErrors& errors);
 std::optional<bool> read_boolean(const json& v, const std::string& path, CaseErrors& errors);
-std::optional<std::string> read_string(const json& v, const std::string& path,
-                                       CaseErrors& errors);
+std::optional<std::string> read_string(const json& v, const std::string& path, CaseErrors& errors);
 std::optional<Vec3> read_vec3(const json& v, const std::string& path, const Range& range,
                               CaseErrors& errors);
 std::optional<std::array<int, 3>> read_int3(const json& v, const std::string& path, int lo,

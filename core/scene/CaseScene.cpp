@@ -75,8 +75,8 @@ LogNormalRadii parse_radius(const json& v, const std::string& path, CaseErrors& 
   const std::size_t before = errors.size();
   LogNormalRadii radius;
   const auto median = r.number("median", positive("m"), Need::Required, "median radius");
-  const auto log_std = r.number("log_std", non_negative(), Need::Required,
-                                "standard deviation of ln(radius)");
+  const auto log_std =
+      r.number("log_std", non_negative(), Need::Required, "standard deviation of ln(radius)");
   const json* clip = r.take("clip", Need::Required, "clip range [min, max] of the radius in m");
   std::optional<double> lo, hi;
   if (clip) {
@@ -97,8 +97,9 @@ LogNormalRadii parse_radius(const json& v, const std::string& path, CaseErrors& 
     }
   }
   if (median && lo && hi && (*median < *lo || *median > *hi))
-    r.error("median", "median radius " + format_number(*median) + " m lies outside the clip range [" +
-                          format_number(*lo) + ", " + format_number(*hi) + "] m");
+    r.error("median", "median radius " + format_number(*median) +
+                          " m lies outside the clip range [" + format_number(*lo) + ", " +
+                          format_number(*hi) + "] m");
   if (median) radius.median = *median;
   if (log_std) radius.log_std = *log_std;
   if (lo) radius.min = *lo;
@@ -113,8 +114,8 @@ LatticeSpec parse_lattice(const json& v, const std::string& path, const CaseLimi
   ObjectReader r(v, path, "lattice", errors);
   const std::size_t before = errors.size();
   LatticeSpec lattice;
-  if (const json* c = r.take("counts", Need::Required,
-                             "elements along x, y, z (3 integers >= 1)")) {
+  if (const json* c =
+          r.take("counts", Need::Required, "elements along x, y, z (3 integers >= 1)")) {
     if (const auto counts = read_int3(*c, r.path_of("counts"), 1, errors)) {
       lattice.counts = *counts;
       if (lattice.count() > static_cast<std::int64_t>(limits.max_particles))
@@ -166,8 +167,8 @@ ParticleSpec parse_particles(const json& v, const std::string& path, bool starts
   g.lattice = parse_lattice(*lattice, r.path_of("lattice"), limits, errors, lattice_ok);
   g.radius = parse_radius(*radius, r.path_of("radius"), errors, radius_ok);
   if (seed) {
-    const auto s = read_integer(*seed, r.path_of("seed"), 0,
-                                std::numeric_limits<long long>::max(), errors);
+    const auto s =
+        read_integer(*seed, r.path_of("seed"), 0, std::numeric_limits<long long>::max(), errors);
     seed_ok = s.has_value();
     if (s) g.seed = static_cast<std::uint64_t>(*s);
   }
@@ -193,11 +194,13 @@ ContactParameters parse_material(const json& v, const std::string& path, CaseErr
   const bool wave = r.has("young_modulus") || r.has("poisson_ratio");
   const bool direct = r.has("normal_stiffness") || r.has("shear_stiffness");
   if (wave && direct) {
-    r.error_here("give either young_modulus and poisson_ratio (wave theory) or normal_stiffness "
-                 "and shear_stiffness (direct), not both");
+    r.error_here(
+        "give either young_modulus and poisson_ratio (wave theory) or normal_stiffness "
+        "and shear_stiffness (direct), not both");
   } else if (!wave && !direct) {
-    r.error_here("required: the stiffness, either young_modulus and poisson_ratio (wave theory) "
-                 "or normal_stiffness and shear_stiffness (direct)");
+    r.error_here(
+        "required: the stiffness, either young_modulus and poisson_ratio (wave theory) "
+        "or normal_stiffness and shear_stiffness (direct)");
   } else if (wave) {
     c.source = StiffnessSource::WaveTheory;
     for (std::string_view key : {"young_modulus", "poisson_ratio"})
@@ -215,8 +218,9 @@ ContactParameters parse_material(const json& v, const std::string& path, CaseErr
   if (r.has("damping_ratio") && r.has("restitution"))
     r.error_here("give either damping_ratio or restitution, not both");
   else if (!r.has("damping_ratio") && !r.has("restitution"))
-    r.error_here("required: the contact damping, damping_ratio (fraction of critical, in [0, 1)) "
-                 "or restitution (in (0, 1])");
+    r.error_here(
+        "required: the contact damping, damping_ratio (fraction of critical, in [0, 1)) "
+        "or restitution (in (0, 1])");
   else if (zeta)
     c.damping_ratio = *zeta;
   else if (e)
@@ -275,13 +279,15 @@ std::vector<WallSpec> parse_walls(const json& v, const std::string& path, const 
         continue;
       }
       const double tol = 1e-12 * box.size().norm();
-      if (domain_valid && ((*point - box.lo).minCoeff() < -tol || (box.hi - *point).minCoeff() < -tol)) {
+      if (domain_valid &&
+          ((*point - box.lo).minCoeff() < -tol || (box.hi - *point).minCoeff() < -tol)) {
         r.error("point", "the point lies outside the domain box");
         continue;
       }
       walls.push_back({"wall_" + std::to_string(i), std::nullopt, *point, normal->normalized()});
     } else {
-      errors.add(p, "expected a face name (" + quoted_list(case_vocabulary::names_of<DomainFace>(kFaces)) +
+      errors.add(p, "expected a face name (" +
+                        quoted_list(case_vocabulary::names_of<DomainFace>(kFaces)) +
                         ") or an object {point, normal}, got " + v[i].type_name());
     }
   }
@@ -305,9 +311,9 @@ std::optional<WaterSpec> parse_water(const json& v, const std::string& path, con
     w.drained_faces = parse_faces(*f, r.path_of("drained_faces"), d.box.periodic_x, errors);
   if (const json* s = r.take("sources"); s && expect_array(*s, r.path_of("sources"), errors)) {
     for (std::size_t i = 0; i < s->size(); ++i) {
-      if (auto src = parse_cell_source((*s)[i], child_pointer(r.path_of("sources"), i), d.cells,
-                                       domain_valid, std::numeric_limits<double>::infinity(),
-                                       errors))
+      if (auto src =
+              parse_cell_source((*s)[i], child_pointer(r.path_of("sources"), i), d.cells,
+                                domain_valid, std::numeric_limits<double>::infinity(), errors))
         w.sources.push_back(*src);
     }
   }
@@ -315,8 +321,9 @@ std::optional<WaterSpec> parse_water(const json& v, const std::string& path, con
     w.record_cells = parse_cells(*c, r.path_of("record_cells"), d.cells, domain_valid, errors);
   if (!r.is_object()) return std::nullopt;
   if (domain_valid && !d.cells)
-    errors.add(path, "water needs a cell grid: give /scene/domain/cell_size (with size or "
-                     "cell_counts)");
+    errors.add(path,
+               "water needs a cell grid: give /scene/domain/cell_size (with size or "
+               "cell_counts)");
   return w;
 }
 
@@ -324,10 +331,11 @@ TimeStepSpec parse_time_step(const json& v, const std::string& path, CaseErrors&
   ObjectReader r(v, path, "time_step", errors);
   TimeStepSpec t;
   t.value = r.number("value", positive("s"), Need::Optional, "");
-  t.safety_factor = r.number("safety_factor", interval(0.0, false, 1.0, true), Need::Optional, "")
-                        .value_or(0.5);
+  t.safety_factor =
+      r.number("safety_factor", interval(0.0, false, 1.0, true), Need::Optional, "").value_or(0.5);
   if (r.has("value") && r.has("safety_factor"))
-    r.error_here("give either value (a fixed step) or safety_factor (of the stable limit), not both");
+    r.error_here(
+        "give either value (a fixed step) or safety_factor (of the stable limit), not both");
   return t;
 }
 
@@ -342,19 +350,19 @@ void check_generation_fits(const SceneSpec& s, ParticleGeneration& g, const std:
     if (std::isnan(L.origin[a])) L.origin[a] = box.lo[a] + 0.5 * L.spacing[a];
 
   if (s.domain.cells && s.domain.cells->cell_size < 2.0 * r_max)
-    errors.add(path + "/domain/cell_size",
-               "cell_size " + format_number(s.domain.cells->cell_size) +
-                   " m is smaller than the largest particle diameter " + format_number(2 * r_max) +
-                   " m (2 x /scene/particles/radius/clip/1)");
+    errors.add(path + "/domain/cell_size", "cell_size " + format_number(s.domain.cells->cell_size) +
+                                               " m is smaller than the largest particle diameter " +
+                                               format_number(2 * r_max) +
+                                               " m (2 x /scene/particles/radius/clip/1)");
 
   for (int a = 0; a < 3; ++a) {
     const double gap = L.spacing[a] * (1.0 - 2.0 * L.jitter);
     if (L.counts[a] > 1 && gap < 2.0 * r_max) {
-      errors.add(lattice_path + "/spacing",
-                 "elements would overlap at the start: spacing x (1 - 2 jitter) = " +
-                     format_number(gap) + " m along " + axis_name(a) +
-                     " is less than the largest particle diameter " + format_number(2 * r_max) +
-                     " m");
+      errors.add(
+          lattice_path + "/spacing",
+          "elements would overlap at the start: spacing x (1 - 2 jitter) = " + format_number(gap) +
+              " m along " + axis_name(a) + " is less than the largest particle diameter " +
+              format_number(2 * r_max) + " m");
       break;
     }
   }
@@ -373,11 +381,12 @@ void check_generation_fits(const SceneSpec& s, ParticleGeneration& g, const std:
       continue;
     }
     if (first - reach < box.lo[a] - slack || last + reach > box.hi[a] + slack)
-      errors.add(lattice_path,
-                 "the lattice does not fit in the domain along " + axis_name(a) + ": elements span [" +
-                     format_number(first - reach) + ", " + format_number(last + reach) +
-                     "] m (centres, jitter and largest radius), the domain [" +
-                     format_number(box.lo[a]) + ", " + format_number(box.hi[a]) + "] m");
+      errors.add(lattice_path, "the lattice does not fit in the domain along " + axis_name(a) +
+                                   ": elements span [" + format_number(first - reach) + ", " +
+                                   format_number(last + reach) +
+                                   "] m (centres, jitter and largest radius), the domain [" +
+                                   format_number(box.lo[a]) + ", " + format_number(box.hi[a]) +
+                                   "] m");
   }
   const double skin = s.neighbour_skin.value_or(0.4 * g.radius.median);
   const double needed = 2.0 * (2.0 * r_max + skin);
@@ -400,7 +409,8 @@ void check_generation_fits(const SceneSpec& s, ParticleGeneration& g, const std:
     if (closest < reach)
       errors.add(path + "/walls/" + std::to_string(i),
                  "lattice elements start behind or against this wall: the closest lattice corner "
-                 "is " + format_number(closest) + " m in front of it, needs at least " +
+                 "is " +
+                     format_number(closest) + " m in front of it, needs at least " +
                      format_number(reach) + " m (jitter and largest radius)");
   }
 }
@@ -426,8 +436,8 @@ std::vector<DomainFace> parse_faces(const json& v, const std::string& path, bool
 }
 
 std::optional<CellIndex> parse_cell(const json& v, const std::string& path,
-                                   const std::optional<CellGrid>& grid, bool domain_valid,
-                                   CaseErrors& errors) {
+                                    const std::optional<CellGrid>& grid, bool domain_valid,
+                                    CaseErrors& errors) {
   if (!grid) {
     if (domain_valid) errors.add(path, "a cell needs a cell grid: give /scene/domain/cell_size");
     return std::nullopt;
@@ -468,9 +478,8 @@ std::vector<CellIndex> parse_cells(const json& v, const std::string& path,
 }
 
 std::optional<CellSource> parse_cell_source(const json& v, const std::string& path,
-                                            const std::optional<CellGrid>& grid,
-                                            bool domain_valid, double default_end,
-                                            CaseErrors& errors) {
+                                            const std::optional<CellGrid>& grid, bool domain_valid,
+                                            double default_end, CaseErrors& errors) {
   ObjectReader r(v, path, "cell_source", errors);
   const std::size_t before = errors.size();
   CellSource s;
@@ -484,15 +493,16 @@ std::optional<CellSource> parse_cell_source(const json& v, const std::string& pa
   s.end_time = r.number("end_time", positive("s"), Need::Optional, "").value_or(default_end);
   if (!r.is_object()) return std::nullopt;
   if (r.has("inflow_rate") == r.has("pressure"))
-    r.error_here("give exactly one of inflow_rate (m^3/s into the cell) or pressure (Pa of excess "
-                 "pore pressure held in the cell)");
+    r.error_here(
+        "give exactly one of inflow_rate (m^3/s into the cell) or pressure (Pa of excess "
+        "pore pressure held in the cell)");
   else if (rate)
     s.drive = InflowRate{*rate};
   else if (pressure)
     s.drive = PrescribedPressure{*pressure};
   if (s.end_time <= s.start_time)
-    r.error("end_time", "expected end_time > start_time (" + format_number(s.start_time) + " s), got " +
-                            format_number(s.end_time) + " s");
+    r.error("end_time", "expected end_time > start_time (" + format_number(s.start_time) +
+                            " s), got " + format_number(s.end_time) + " s");
   if (errors.size() != before) return std::nullopt;
   return s;
 }
@@ -521,8 +531,8 @@ SceneSpec parse_scene(const json& v, const std::string& path, bool starts_from_r
   if (const json* w = r.take("walls"))
     s.walls = parse_walls(*w, r.path_of("walls"), s.domain.box, facts.domain_valid, errors,
                           facts.walls_valid);
-  s.gravity = r.vec3("gravity", Range{.unit = "m/s^2"}, Need::Optional, "")
-                  .value_or(Vec3(0.0, 0.0, -9.81));
+  s.gravity =
+      r.vec3("gravity", Range{.unit = "m/s^2"}, Need::Optional, "").value_or(Vec3(0.0, 0.0, -9.81));
   if (const json* t = r.take("time_step"))
     s.time_step = parse_time_step(*t, r.path_of("time_step"), errors);
   s.threads = static_cast<int>(r.integer("threads", 0, 1024, Need::Optional, "").value_or(0));

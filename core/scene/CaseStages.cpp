@@ -55,8 +55,8 @@ StageWater parse_stage_water(const json& v, const std::string& path, const Stage
   w.bulk_modulus = r.number("bulk_modulus", positive("Pa"), Need::Optional, "");
   w.permeability = r.number("permeability", positive("m/s"), Need::Optional, "");
   if (const json* f = r.take("drained_faces"))
-    w.drained_faces = parse_faces(*f, r.path_of("drained_faces"), ctx.scene.domain.box.periodic_x,
-                                  ctx.errors);
+    w.drained_faces =
+        parse_faces(*f, r.path_of("drained_faces"), ctx.scene.domain.box.periodic_x, ctx.errors);
   if (r.is_object() && !ctx.facts.water_declared)
     r.error_here("the scene has no water: add /scene/water or remove this block");
   return w;
@@ -72,13 +72,15 @@ EndCondition parse_end(const json& v, const std::string& path, const StageContex
     SettlingCriterion c;
     c.kinetic_energy_ratio =
         sr.number("kinetic_energy_ratio", positive(), Need::Optional, "").value_or(1e-5);
-    c.check_interval = sr.number("check_interval", positive("s"), Need::Optional, "").value_or(0.01);
+    c.check_interval =
+        sr.number("check_interval", positive("s"), Need::Optional, "").value_or(0.01);
     c.min_time = sr.number("min_time", non_negative("s"), Need::Optional, "").value_or(0.0);
     if (ctx.type != StageType::Packing && ctx.type != StageType::Hold)
       r.error("settling", "a settling criterion ends only packing and hold stages");
     else if (ctx.scene.gravity.norm() == 0)
-      r.error("settling", "the settling criterion compares kinetic energy with weight, and "
-                          "/scene/gravity is zero");
+      r.error("settling",
+              "the settling criterion compares kinetic energy with weight, and "
+              "/scene/gravity is zero");
     else if (sr.is_object())
       end.settling = c;
   }
@@ -114,22 +116,25 @@ CyclicControl parse_control(const json& v, const std::string& path, CaseErrors& 
   const auto amplitude = r.number("amplitude", interval(0.0, false, 1.0, true), Need::Optional, "");
   const auto csr =
       r.number("cyclic_stress_ratio", interval(0.0, false, 1.0, false), Need::Optional, "");
-  c.frequency = r.number("frequency", positive("Hz"), Need::Required, "loading frequency")
-                    .value_or(0.0);
+  c.frequency =
+      r.number("frequency", positive("Hz"), Need::Required, "loading frequency").value_or(0.0);
   c.cycles = static_cast<int>(
       r.integer("cycles", 1, 100000, Need::Required, "number of loading cycles").value_or(0));
   if (mode == ControlMode::Strain) {
     if (r.has("cyclic_stress_ratio"))
       r.error("cyclic_stress_ratio", "not used in strain control (use amplitude)");
     if (!r.has("amplitude"))
-      r.error("amplitude", "required: single-amplitude shear strain in strain control, a number "
-                           "in (0, 1]");
+      r.error("amplitude",
+              "required: single-amplitude shear strain in strain control, a number "
+              "in (0, 1]");
     c.mode = StrainControl{amplitude.value_or(0.0)};
   } else if (mode == ControlMode::Stress) {
-    if (r.has("amplitude")) r.error("amplitude", "not used in stress control (use cyclic_stress_ratio)");
+    if (r.has("amplitude"))
+      r.error("amplitude", "not used in stress control (use cyclic_stress_ratio)");
     if (!r.has("cyclic_stress_ratio"))
-      r.error("cyclic_stress_ratio", "required: shear stress amplitude / vertical_stress in "
-                                     "stress control, a number in (0, 1)");
+      r.error("cyclic_stress_ratio",
+              "required: shear stress amplitude / vertical_stress in "
+              "stress control, a number in (0, 1)");
     c.mode = StressControl{csr.value_or(0.0)};
   }
   return c;
@@ -171,9 +176,9 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
 
   const Domain& box = ctx.scene.domain.box;
   if (ctx.facts.domain_valid && !box.periodic_x)
-    ctx.errors.add("/scene/domain/periodic_x",
-                   "torsion_shear stage " + ctx.path + " needs periodic_x: true (the strip is "
-                   "periodic along the shear direction x)");
+    ctx.errors.add("/scene/domain/periodic_x", "torsion_shear stage " + ctx.path +
+                                                   " needs periodic_x: true (the strip is "
+                                                   "periodic along the shear direction x)");
   if (ctx.facts.walls_valid) {
     for (DomainFace f : {DomainFace::Base, DomainFace::YLo, DomainFace::YHi}) {
       const auto& w = ctx.scene.walls;
@@ -186,11 +191,13 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
   }
   if (drainage && ctx.water_known()) {
     if (*drainage == Drainage::Undrained && !ctx.has_water())
-      r.error("drainage", "undrained shear needs pore water: add /scene/water, or use "
-                          "\"constant_volume\" for a dry specimen");
+      r.error("drainage",
+              "undrained shear needs pore water: add /scene/water, or use "
+              "\"constant_volume\" for a dry specimen");
     if (*drainage == Drainage::ConstantVolume && ctx.has_water())
-      r.error("drainage", "constant_volume shears a dry specimen at fixed plate height: remove "
-                          "/scene/water, or use \"undrained\"");
+      r.error("drainage",
+              "constant_volume shears a dry specimen at fixed plate height: remove "
+              "/scene/water, or use \"undrained\"");
   }
   return t;
 }
@@ -202,9 +209,9 @@ BoilingLoading parse_boiling(ObjectReader& r, const StageContext& ctx, double st
                                      ctx.facts.domain_valid, stage_time, ctx.errors)) {
       b.source = *src;
       if (b.source.start_time >= stage_time)
-        ctx.errors.add(r.path_of("source") + "/start_time",
-                       "the source starts at or after the stage ends (" +
-                           format_number(stage_time) + " s)");
+        ctx.errors.add(
+            r.path_of("source") + "/start_time",
+            "the source starts at or after the stage ends (" + format_number(stage_time) + " s)");
     }
   }
   if (ctx.water_known() && !ctx.has_water())
@@ -287,10 +294,11 @@ RecordSpec parse_records(const json& v, const std::string& path, const StageCont
   if (r.is_object()) {
     if (r.has("cells") && !r.has("cell_series"))
       r.error("cells", "cells listed but no cell_series to record in them");
-    if (!rec.cell_series.empty() && rec.cells.empty() && !r.has("cells") && ctx.facts.domain_valid &&
-        ctx.water_known())
-      r.error("cells", "required: the cells [[ix, iy, iz], ...] to record cell_series in (or "
-                       "/scene/water/record_cells)");
+    if (!rec.cell_series.empty() && rec.cells.empty() && !r.has("cells") &&
+        ctx.facts.domain_valid && ctx.water_known())
+      r.error("cells",
+              "required: the cells [[ix, iy, iz], ...] to record cell_series in (or "
+              "/scene/water/record_cells)");
   }
   if (const json* s = r.take("snapshots"))
     rec.snapshots = parse_snapshots(*s, r.path_of("snapshots"), ctx, duration);
@@ -325,8 +333,10 @@ std::optional<StageSpec> parse_stage(const json& v, const std::string& path, std
   StageContext ctx{scene, facts, path, *type, errors};
   StageSpec stage;
   if (const auto name = r.string("name", Need::Required, "the stage name (letters, digits, _ -)")) {
-    if (valid_stage_name(*name)) stage.name = *name;
-    else r.error("name", "expected 1 to 64 letters, digits, '_' or '-', got \"" + *name + "\"");
+    if (valid_stage_name(*name))
+      stage.name = *name;
+    else
+      r.error("name", "expected 1 to 64 letters, digits, '_' or '-', got \"" + *name + "\"");
   }
   if ((*type == StageType::TorsionShear || *type == StageType::Boiling) && index == 0 &&
       !starts_from_result)
@@ -342,16 +352,19 @@ std::optional<StageSpec> parse_stage(const json& v, const std::string& path, std
   } else {
     if (const json* e = r.take("end", Need::Required, "the end condition (an object with time)"))
       stage.end = parse_end(*e, r.path_of("end"), ctx);
-    if (*type == StageType::Packing) stage.loading = parse_packing(r);
-    else if (*type == StageType::Boiling) stage.loading = parse_boiling(r, ctx, known_time(stage));
-    else stage.loading = HoldLoading{};
+    if (*type == StageType::Packing)
+      stage.loading = parse_packing(r);
+    else if (*type == StageType::Boiling)
+      stage.loading = parse_boiling(r, ctx, known_time(stage));
+    else
+      stage.loading = HoldLoading{};
   }
   if (const json* w = r.take("water")) stage.water = parse_stage_water(*w, r.path_of("water"), ctx);
 
   if (const auto* t = std::get_if<TorsionShearLoading>(&stage.loading);
       t && t->drainage == Drainage::Undrained && scene.water) {
-    const auto& faces = stage.water.drained_faces ? *stage.water.drained_faces
-                                                  : scene.water->drained_faces;
+    const auto& faces =
+        stage.water.drained_faces ? *stage.water.drained_faces : scene.water->drained_faces;
     if (!faces.empty())
       r.error("drainage", "undrained shear needs every face impermeable, but the stage drains \"" +
                               std::string(face_name(faces.front())) + "\" (set " + path +
@@ -374,10 +387,9 @@ std::vector<StageSpec> parse_stages(const json& v, const std::string& path, cons
     const std::string p = child_pointer(path, i);
     auto stage = parse_stage(v[i], p, i, scene, facts, starts_from_result, errors);
     if (!stage) continue;
-    const bool duplicate =
-        !stage->name.empty() && std::any_of(stages.begin(), stages.end(), [&](const StageSpec& s) {
-          return s.name == stage->name;
-        });
+    const bool duplicate = !stage->name.empty() &&
+                           std::any_of(stages.begin(), stages.end(),
+                                       [&](const StageSpec& s) { return s.name == stage->name; });
     if (duplicate) errors.add(p + "/name", "stage name \"" + stage->name + "\" is used twice");
     stages.push_back(std::move(*stage));
   }

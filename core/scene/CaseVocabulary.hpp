@@ -14,7 +14,7 @@ template <class E>
 using NamedValues = std::span<const std::pair<E, std::string_view>>;
 
 inline constexpr std::pair<DomainFace, std::string_view> kFaces[] = {
-    {DomainFace::XLo, "x_lo"}, {DomainFace::XHi, "x_hi"}, {DomainFace::YLo, "y_lo"},
+    {DomainFace::XLo, "x_lo"}, {DomainFace::XHi, "x_hi"},  {DomainFace::YLo, "y_lo"},
     {DomainFace::YHi, "y_hi"}, {DomainFace::Base, "base"}, {DomainFace::Top, "top"}};
 
 inline constexpr std::pair<StageType, std::string_view> kStageTypes[] = {

@@ -38,7 +38,8 @@ const Malformed kMalformed[] = {
     {"negative radius", T,
      R"([{"op":"replace","path":"/scene/particles/radius/median","value":-0.001}])",
      "/scene/particles/radius/median", "expected a number > 0 m, got -0.001"},
-    {"zero clip radius", T, R"([{"op":"replace","path":"/scene/particles/radius/clip/0","value":0}])",
+    {"zero clip radius", T,
+     R"([{"op":"replace","path":"/scene/particles/radius/clip/0","value":0}])",
      "/scene/particles/radius/clip/0", "expected a number > 0 m, got 0"},
     {"clip min above max", T,
      R"([{"op":"replace","path":"/scene/particles/radius/clip","value":[0.002,0.001]}])",
@@ -46,9 +47,11 @@ const Malformed kMalformed[] = {
     {"median outside clip", T,
      R"([{"op":"replace","path":"/scene/particles/radius/median","value":0.0016}])",
      "/scene/particles/radius/median", "outside the clip range [0.0007, 0.0015] m"},
-    {"negative log_std", T, R"([{"op":"replace","path":"/scene/particles/radius/log_std","value":-0.1}])",
+    {"negative log_std", T,
+     R"([{"op":"replace","path":"/scene/particles/radius/log_std","value":-0.1}])",
      "/scene/particles/radius/log_std", ">= 0"},
-    {"density as a string", T, R"([{"op":"replace","path":"/scene/particles/density","value":"2650"}])",
+    {"density as a string", T,
+     R"([{"op":"replace","path":"/scene/particles/density","value":"2650"}])",
      "/scene/particles/density", "expected a number > 0 kg/m^3, got string"},
     {"density missing", T, R"([{"op":"remove","path":"/scene/particles/density"}])",
      "/scene/particles/density", "required: grain density"},
@@ -72,7 +75,8 @@ const Malformed kMalformed[] = {
      "/scene/particles/lattice/jitter", "in [0, 0.5)"},
     {"negative friction", T, R"([{"op":"replace","path":"/scene/material/friction","value":-0.1}])",
      "/scene/material/friction", ">= 0, got -0.1"},
-    {"damping ratio of 1", T, R"([{"op":"replace","path":"/scene/material/damping_ratio","value":1}])",
+    {"damping ratio of 1", T,
+     R"([{"op":"replace","path":"/scene/material/damping_ratio","value":1}])",
      "/scene/material/damping_ratio", "in [0, 1)"},
     {"restitution of 0", T,
      R"([{"op":"remove","path":"/scene/material/damping_ratio"},
@@ -80,7 +84,8 @@ const Malformed kMalformed[] = {
      "/scene/material/restitution", "in (0, 1]"},
     {"damping given twice", T, R"([{"op":"add","path":"/scene/material/restitution","value":0.5}])",
      "/scene/material", "either damping_ratio or restitution"},
-    {"Poisson ratio of 0.5", T, R"([{"op":"replace","path":"/scene/material/poisson_ratio","value":0.5}])",
+    {"Poisson ratio of 0.5", T,
+     R"([{"op":"replace","path":"/scene/material/poisson_ratio","value":0.5}])",
      "/scene/material/poisson_ratio", "in (-1, 0.5)"},
     {"wave and direct stiffness", T,
      R"([{"op":"add","path":"/scene/material/normal_stiffness","value":1e5}])", "/scene/material",
@@ -98,7 +103,8 @@ const Malformed kMalformed[] = {
      R"([{"op":"replace","path":"/scene/domain","value":
           {"size":[0.021,0.015,0.04],"cell_size":0.005,"periodic_x":true}}])",
      "/scene/domain/size/0", "not a whole number of cells of cell_size 0.005 m (4.2 cells)"},
-    {"size and cell counts", T, R"([{"op":"add","path":"/scene/domain/size","value":[0.02,0.015,0.04]}])",
+    {"size and cell counts", T,
+     R"([{"op":"add","path":"/scene/domain/size","value":[0.02,0.015,0.04]}])",
      "/scene/domain/cell_counts", "either size or cell_counts"},
     {"periodic x shorter than two contacts", "packing_small.json",
      R"([{"op":"replace","path":"/scene/domain/cell_counts/0","value":1},
@@ -129,8 +135,9 @@ const Malformed kMalformed[] = {
      "/format_version", "expected an integer in [1, 1]"},
     {"zero permeability", T, R"([{"op":"replace","path":"/scene/water/permeability","value":0}])",
      "/scene/water/permeability", "expected a number > 0 m/s"},
-    {"zero unit weight of water", T, R"([{"op":"add","path":"/scene/water/unit_weight","value":0}])",
-     "/scene/water/unit_weight", "> 0 N/m^3"},
+    {"zero unit weight of water", T,
+     R"([{"op":"add","path":"/scene/water/unit_weight","value":0}])", "/scene/water/unit_weight",
+     "> 0 N/m^3"},
     {"negative stage bulk modulus", T,
      R"([{"op":"replace","path":"/stages/0/water/bulk_modulus","value":-1}])",
      "/stages/0/water/bulk_modulus", "> 0 Pa"},
@@ -224,15 +231,17 @@ const Malformed kMalformed[] = {
     {"constant volume with water", T,
      R"([{"op":"replace","path":"/stages/1/drainage","value":"constant_volume"}])",
      "/stages/1/drainage", "remove /scene/water"},
-    {"undrained without water", CV, R"([{"op":"replace","path":"/stages/1/drainage","value":"undrained"}])",
-     "/stages/1/drainage", "undrained shear needs pore water"},
+    {"undrained without water", CV,
+     R"([{"op":"replace","path":"/stages/1/drainage","value":"undrained"}])", "/stages/1/drainage",
+     "undrained shear needs pore water"},
     {"undrained with a drained face", T,
      R"([{"op":"replace","path":"/scene/water/drained_faces","value":["top"]}])",
      "/stages/1/drainage", "every face impermeable"},
     {"torsion series in packing", T,
      R"([{"op":"add","path":"/stages/0/records/series/-","value":"shear_stress"}])",
      "/stages/0/records/series/3", "recorded only in torsion_shear stages"},
-    {"unknown series", T, R"([{"op":"replace","path":"/stages/0/records/series/0","value":"energy"}])",
+    {"unknown series", T,
+     R"([{"op":"replace","path":"/stages/0/records/series/0","value":"energy"}])",
      "/stages/0/records/series/0", "expected one of \"kinetic_energy\""},
     {"cells without cell series", T, R"([{"op":"remove","path":"/stages/0/records/cell_series"}])",
      "/stages/0/records/cells", "no cell_series"},
@@ -243,8 +252,9 @@ const Malformed kMalformed[] = {
     {"pore pressure in a dry case", CV,
      R"([{"op":"add","path":"/stages/0/records/cell_series","value":["excess_pore_pressure"]}])",
      "/stages/0/records/cell_series/0", "needs pore water"},
-    {"stage water in a dry case", CV, R"([{"op":"add","path":"/stages/0/water","value":{"permeability":1}}])",
-     "/stages/0/water", "the scene has no water"},
+    {"stage water in a dry case", CV,
+     R"([{"op":"add","path":"/stages/0/water","value":{"permeability":1}}])", "/stages/0/water",
+     "the scene has no water"},
     {"water without a cell grid", CV,
      R"([{"op":"remove","path":"/stages/1"},
          {"op":"add","path":"/scene/water","value":{"permeability":1e-3}}])",
@@ -258,8 +268,9 @@ const Malformed kMalformed[] = {
     {"snapshot times and interval", B,
      R"([{"op":"add","path":"/stages/1/records/snapshots/interval","value":0.05}])",
      "/stages/1/records/snapshots", "exactly one of times"},
-    {"lattice with start_from", T, R"([{"op":"add","path":"/start_from","value":{"result":"a.h5"}}])",
-     "/scene/particles/lattice", "not allowed with /start_from", 3},
+    {"lattice with start_from", T,
+     R"([{"op":"add","path":"/start_from","value":{"result":"a.h5"}}])", "/scene/particles/lattice",
+     "not allowed with /start_from", 3},
     {"start_from result and job", S,
      R"([{"op":"replace","path":"/start_from","value":{"result":"a.h5","job":"7"}}])",
      "/start_from", "exactly one of result"},
@@ -297,9 +308,7 @@ std::string label(const ::testing::TestParamInfo<Malformed>& info) {
 
 INSTANTIATE_TEST_SUITE_P(Table, MalformedCase, ::testing::ValuesIn(kMalformed), label);
 
-TEST(CaseErrors, TableHasAtLeastThirtyCases) {
-  EXPECT_GE(std::size(kMalformed), 30u);
-}
+TEST(CaseErrors, TableHasAtLeastThirtyCases) { EXPECT_GE(std::size(kMalformed), 30u); }
 
 TEST(CaseErrors, ParticleLimitIsInclusive) {
   const json c = test::read_json(test::source_dir() / "tests/scene/data" / T);
@@ -338,9 +347,9 @@ TEST(CaseErrors, EveryErrorIsReportedAtOnce) {
     FAIL() << "parse_case accepted a case with six errors";
   } catch (const CaseInvalid& e) {
     EXPECT_EQ(e.errors().size(), 6u) << e.what();
-    for (const char* path : {"/scene/particles/density", "/scene/material/friction",
-                             "/scene/water/update", "/stages/0/end/time",
-                             "/stages/1/control/cycles", "/bogus"}) {
+    for (const char* path :
+         {"/scene/particles/density", "/scene/material/friction", "/scene/water/update",
+          "/stages/0/end/time", "/stages/1/control/cycles", "/bogus"}) {
       EXPECT_NE(std::string(e.what()).find(std::string(path) + ": "), std::string::npos) << path;
     }
     // CaseInvalid is what run_case throws for an invalid case: a std::invalid_argument.

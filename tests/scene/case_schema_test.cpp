@@ -27,7 +27,8 @@ std::set<std::string> as_set(const std::vector<std::string_view>& v) {
 void collect_definitions(const json& node, const std::string& where, bool in_condition,
                          std::vector<std::string>& out) {
   if (node.is_object()) {
-    if (!in_condition && (node.contains("properties") || node.contains("enum"))) out.push_back(where);
+    if (!in_condition && (node.contains("properties") || node.contains("enum")))
+      out.push_back(where);
     for (const auto& [k, v] : node.items())
       collect_definitions(v, where + "/" + k, in_condition || k == "if", out);
   } else if (node.is_array()) {
@@ -41,8 +42,8 @@ TEST(CaseSchema, DefinitionsLiveOnlyInDefs) {
   collect_definitions(schema(), "", false, places);
   ASSERT_FALSE(places.empty());
   for (const std::string& p : places) {
-    const bool top_level_def =
-        p.rfind("/$defs/", 0) == 0 && p.find('/', std::string("/$defs/").size()) == std::string::npos;
+    const bool top_level_def = p.rfind("/$defs/", 0) == 0 &&
+                               p.find('/', std::string("/$defs/").size()) == std::string::npos;
     EXPECT_TRUE(top_level_def) << p << " defines keys or names outside $defs";
   }
 }
@@ -119,8 +120,8 @@ TEST(CaseSchema, ShippedCasesValidateAgainstTheSchema) {
   if (std::system("python3 -c 'import jsonschema' >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "python3-jsonschema not installed";
   const std::string script = test::source_dir().string() + "/tests/scene/validate_with_schema.py";
-  std::string cmd = "python3 '" + script + "' '" + test::source_dir().string() +
-                    "/schema/case.schema.json'";
+  std::string cmd =
+      "python3 '" + script + "' '" + test::source_dir().string() + "/schema/case.schema.json'";
   for (const auto& f : test::all_case_files()) cmd += " '" + f.string() + "'";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
 }
