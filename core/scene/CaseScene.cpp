@@ -14,8 +14,8 @@ namespace {
 
 std::string axis_name(int a) { return std::string(1, "xyz"[a]); }
 
-// A domain extent is a whole number of cells when it is within this fraction of a cell of one
-// (JSON decimals such as 0.3 / 0.01 are not exact in binary).
+// An extent of n cells may miss n x cell_size by this fraction of n (JSON decimals such as
+// 0.3 / 0.01 are not exact in binary).
 constexpr double kCellFitTolerance = 1e-9;
 
 DomainSpec parse_domain(const json& v, const std::string& path, CaseErrors& errors, bool& valid) {
