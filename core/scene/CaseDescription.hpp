@@ -19,6 +19,7 @@
 #include "core/geometry/LogNormalRadii.hpp"
 #include "core/geometry/Vec3.hpp"
 #include "core/scene/CaseRun.hpp"
+#include "core/water/PoreWaterGrid.hpp"  // DomainFace (JSON: x_lo ... base, top), WaterUpdate
 
 namespace liqdem {
 
@@ -26,10 +27,7 @@ namespace liqdem {
 // [j - 1, k - 1, l - 1]; its injection cell (4, 4, 2) is [3, 3, 1].
 using CellIndex = std::array<int, 3>;
 
-// A face of the domain box. Base is z = lo (gravity points at it), Top is z = hi.
-enum class DomainFace { XLo, XHi, YLo, YHi, Base, Top };
-
-struct CellGrid {
+struct CellGridSpec {
   double cell_size = 0.0;       // m, edge of a cubic cell
   std::array<int, 3> counts{};  // cells along x, y, z
   bool contains(const CellIndex& c) const {
@@ -40,8 +38,8 @@ struct CellGrid {
 };
 
 struct DomainSpec {
-  Domain box;                     // lo = 0, hi = size
-  std::optional<CellGrid> cells;  // absent: the case needs no cell grid (dry, no cell records)
+  Domain box;                         // lo = 0, hi = size
+  std::optional<CellGridSpec> cells;  // absent: the case needs no cell grid (dry, no cell records)
 };
 
 // Elements on the corners of a 3-D lattice (the paper's initial grid).
@@ -64,7 +62,6 @@ struct ParticleSpec {
   std::optional<ParticleGeneration> generation;  // absent when the case starts from a result
 };
 
-enum class WaterUpdate { Explicit, Implicit };
 enum class SeepageForce { Consistent, Paper };
 
 struct InflowRate {

@@ -35,13 +35,14 @@ std::vector<StageSpec> parse_stages(const json& stages, const std::string& path,
 // A list of cells, each inside the grid. `grid` is nullopt when the domain has no cells; then
 // the list is refused unless the domain was invalid anyway (domain_valid false).
 std::vector<CellIndex> parse_cells(const json& cells, const std::string& path,
-                                   const std::optional<CellGrid>& grid, bool domain_valid,
+                                   const std::optional<CellGridSpec>& grid, bool domain_valid,
                                    CaseErrors& errors);
 
 // A water source in a cell; end_time defaults to default_end.
 std::optional<CellSource> parse_cell_source(const json& source, const std::string& path,
-                                            const std::optional<CellGrid>& grid, bool domain_valid,
-                                            double default_end, CaseErrors& errors);
+                                            const std::optional<CellGridSpec>& grid,
+                                            bool domain_valid, double default_end,
+                                            CaseErrors& errors);
 
 // Drained face names: known, each once, not a periodic x face.
 std::vector<DomainFace> parse_faces(const json& faces, const std::string& path, bool periodic_x,

@@ -38,7 +38,7 @@ DomainSpec parse_domain(const json& v, const std::string& path, CaseErrors& erro
     if (!r.has("cell_size"))
       r.error("cell_size", "required: edge of a cubic cell (a number > 0 m) with cell_counts");
     if (counts && cell_size) {
-      d.cells = CellGrid{*cell_size, *counts};
+      d.cells = CellGridSpec{*cell_size, *counts};
       for (int a = 0; a < 3; ++a) d.box.hi[a] = (*counts)[a] * *cell_size;
     }
   } else if (!r.has("size")) {
@@ -46,7 +46,7 @@ DomainSpec parse_domain(const json& v, const std::string& path, CaseErrors& erro
   } else if (size) {
     d.box.hi = *size;
     if (cell_size) {
-      CellGrid grid{*cell_size, {}};
+      CellGridSpec grid{*cell_size, {}};
       bool fits = true;
       for (int a = 0; a < 3; ++a) {
         const double n = (*size)[a] / *cell_size;
@@ -235,10 +235,10 @@ WallSpec named_wall(DomainFace f, const Domain& box) {
   WallSpec w;
   w.face = f;
   w.name = std::string(face_name(f));
-  const int axis = f == DomainFace::XLo || f == DomainFace::XHi   ? 0
-                   : f == DomainFace::YLo || f == DomainFace::YHi ? 1
+  const int axis = f == DomainFace::XLow || f == DomainFace::XHigh   ? 0
+                   : f == DomainFace::YLow || f == DomainFace::YHigh ? 1
                                                                   : 2;
-  const bool low = f == DomainFace::XLo || f == DomainFace::YLo || f == DomainFace::Base;
+  const bool low = f == DomainFace::XLow || f == DomainFace::YLow || f == DomainFace::ZLow;
   w.point = low ? box.lo : box.hi;
   w.normal = Vec3::Zero();
   w.normal[axis] = low ? 1.0 : -1.0;
@@ -258,7 +258,7 @@ std::vector<WallSpec> parse_walls(const json& v, const std::string& path, const 
     if (v[i].is_string()) {
       const auto f = read_enum<DomainFace>(v[i], p, kFaces, errors);
       if (!f) continue;
-      if (box.periodic_x && (*f == DomainFace::XLo || *f == DomainFace::XHi)) {
+      if (box.periodic_x && (*f == DomainFace::XLow || *f == DomainFace::XHigh)) {
         errors.add(p, "no wall on an x face when periodic_x is true");
         continue;
       }
@@ -388,11 +388,13 @@ void check_generation_fits(const SceneSpec& s, ParticleGeneration& g, const std:
                                    format_number(box.lo[a]) + ", " + format_number(box.hi[a]) +
                                    "] m");
   }
+  // The neighbour grid needs at least 3 cells of one cut-off (2 r_max + skin) along a periodic
+  // x; the default skin is 0.2 x the mean diameter, about 0.4 x the median radius.
   const double skin = s.neighbour_skin.value_or(0.4 * g.radius.median);
-  const double needed = 2.0 * (2.0 * r_max + skin);
+  const double needed = 3.0 * (2.0 * r_max + skin);
   if (box.periodic_x && box.length_x() < needed)
     errors.add(path + "/domain",
-               "periodic x needs the domain at least 2 x (largest diameter + neighbour skin) = " +
+               "periodic x needs the domain at least 3 x (largest diameter + neighbour skin) = " +
                    format_number(needed) + " m long in x, got " + format_number(box.length_x()) +
                    " m");
   for (std::size_t i = 0; i < s.walls.size(); ++i) {
@@ -425,7 +427,7 @@ std::vector<DomainFace> parse_faces(const json& v, const std::string& path, bool
     const std::string p = child_pointer(path, i);
     const auto f = read_enum<DomainFace>(v[i], p, kFaces, errors);
     if (!f) continue;
-    if (periodic_x && (*f == DomainFace::XLo || *f == DomainFace::XHi))
+    if (periodic_x && (*f == DomainFace::XLow || *f == DomainFace::XHigh))
       errors.add(p, "an x face cannot be drained when periodic_x is true: water crosses it");
     else if (std::find(faces.begin(), faces.end(), *f) != faces.end())
       errors.add(p, "face \"" + std::string(face_name(*f)) + "\" listed twice");
@@ -436,7 +438,7 @@ std::vector<DomainFace> parse_faces(const json& v, const std::string& path, bool
 }
 
 std::optional<CellIndex> parse_cell(const json& v, const std::string& path,
-                                    const std::optional<CellGrid>& grid, bool domain_valid,
+                                    const std::optional<CellGridSpec>& grid, bool domain_valid,
                                     CaseErrors& errors) {
   if (!grid) {
     if (domain_valid) errors.add(path, "a cell needs a cell grid: give /scene/domain/cell_size");
@@ -456,7 +458,7 @@ std::optional<CellIndex> parse_cell(const json& v, const std::string& path,
 }
 
 std::vector<CellIndex> parse_cells(const json& v, const std::string& path,
-                                   const std::optional<CellGrid>& grid, bool domain_valid,
+                                   const std::optional<CellGridSpec>& grid, bool domain_valid,
                                    CaseErrors& errors) {
   std::vector<CellIndex> cells;
   if (!expect_array(v, path, errors)) return cells;
@@ -478,8 +480,9 @@ std::vector<CellIndex> parse_cells(const json& v, const std::string& path,
 }
 
 std::optional<CellSource> parse_cell_source(const json& v, const std::string& path,
-                                            const std::optional<CellGrid>& grid, bool domain_valid,
-                                            double default_end, CaseErrors& errors) {
+                                            const std::optional<CellGridSpec>& grid,
+                                            bool domain_valid, double default_end,
+                                            CaseErrors& errors) {
   ObjectReader r(v, path, "cell_source", errors);
   const std::size_t before = errors.size();
   CellSource s;

@@ -180,7 +180,7 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
                                                    " needs periodic_x: true (the strip is "
                                                    "periodic along the shear direction x)");
   if (ctx.facts.walls_valid) {
-    for (DomainFace f : {DomainFace::Base, DomainFace::YLo, DomainFace::YHi}) {
+    for (DomainFace f : {DomainFace::ZLow, DomainFace::YLow, DomainFace::YHigh}) {
       const auto& w = ctx.scene.walls;
       if (std::none_of(w.begin(), w.end(), [&](const WallSpec& s) { return s.face == f; }))
         ctx.errors.add("/scene/walls", "torsion_shear stage " + ctx.path + " needs the wall \"" +

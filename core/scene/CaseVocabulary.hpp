@@ -14,8 +14,8 @@ template <class E>
 using NamedValues = std::span<const std::pair<E, std::string_view>>;
 
 inline constexpr std::pair<DomainFace, std::string_view> kFaces[] = {
-    {DomainFace::XLo, "x_lo"}, {DomainFace::XHi, "x_hi"},  {DomainFace::YLo, "y_lo"},
-    {DomainFace::YHi, "y_hi"}, {DomainFace::Base, "base"}, {DomainFace::Top, "top"}};
+    {DomainFace::XLow, "x_lo"}, {DomainFace::XHigh, "x_hi"},  {DomainFace::YLow, "y_lo"},
+    {DomainFace::YHigh, "y_hi"}, {DomainFace::ZLow, "base"}, {DomainFace::ZHigh, "top"}};
 
 inline constexpr std::pair<StageType, std::string_view> kStageTypes[] = {
     {StageType::Packing, "packing"},

@@ -106,7 +106,7 @@ const Malformed kMalformed[] = {
     {"size and cell counts", T,
      R"([{"op":"add","path":"/scene/domain/size","value":[0.02,0.015,0.04]}])",
      "/scene/domain/cell_counts", "either size or cell_counts"},
-    {"periodic x shorter than two contacts", "packing_small.json",
+    {"periodic x shorter than three cut-offs", "packing_small.json",
      R"([{"op":"replace","path":"/scene/domain/cell_counts/0","value":1},
          {"op":"replace","path":"/scene/particles/lattice/counts/0","value":1},
          {"op":"replace","path":"/stages/0/records/cells","value":[[0,1,0]]}])",

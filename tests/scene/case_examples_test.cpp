@@ -36,21 +36,21 @@ TEST(CaseExamples, TorsionLooseCarriesItsValues) {
   const CaseDescription c = parse_case(read_json(source_dir() / "examples/torsion_loose.json"));
   const SceneSpec& s = c.scene;
   ASSERT_TRUE(s.domain.cells);
-  EXPECT_EQ(s.domain.cells->counts, (std::array<int, 3>{8, 6, 19}));
-  EXPECT_DOUBLE_EQ(s.domain.box.hi.z(), 19 * 0.005);
+  EXPECT_EQ(s.domain.cells->counts, (std::array<int, 3>{8, 6, 10}));
+  EXPECT_DOUBLE_EQ(s.domain.box.hi.z(), 10 * 0.005);
   EXPECT_TRUE(s.domain.box.periodic_x);
   ASSERT_TRUE(s.particles.generation);
-  EXPECT_EQ(s.particles.generation->lattice.count(), 12 * 9 * 28);
+  EXPECT_EQ(s.particles.generation->lattice.count(), 14 * 10 * 17);
   // Default origin: half a spacing from the low corner.
-  EXPECT_DOUBLE_EQ(s.particles.generation->lattice.origin.y(), 0.5 * 0.0033);
-  EXPECT_DOUBLE_EQ(s.particles.generation->radius.max, 0.0015);
+  EXPECT_DOUBLE_EQ(s.particles.generation->lattice.origin.y(), 0.5 * 0.0027);
+  EXPECT_DOUBLE_EQ(s.particles.generation->radius.max, 0.00125);
   EXPECT_EQ(s.contact.source, StiffnessSource::WaveTheory);
-  EXPECT_DOUBLE_EQ(s.contact.young_modulus, 5e7);
+  EXPECT_DOUBLE_EQ(s.contact.young_modulus, 2e7);
   EXPECT_DOUBLE_EQ(s.contact.wall_friction, 0.3);
   ASSERT_TRUE(s.water);
   EXPECT_EQ(s.water->update, WaterUpdate::Implicit);
   ASSERT_EQ(s.walls.size(), 3u);
-  EXPECT_EQ(s.walls[2].face, DomainFace::Base);
+  EXPECT_EQ(s.walls[2].face, DomainFace::ZLow);
   EXPECT_EQ(s.walls[2].normal, Vec3(0, 0, 1));
   EXPECT_EQ(s.walls[1].normal, Vec3(0, -1, 0));
   EXPECT_DOUBLE_EQ(s.walls[1].point.y(), 0.03);
@@ -64,16 +64,16 @@ TEST(CaseExamples, TorsionLooseCarriesItsValues) {
   const auto pack_water = stage_water(c, pack);
   ASSERT_TRUE(pack_water);
   EXPECT_DOUBLE_EQ(pack_water->bulk_modulus, 2e6);
-  EXPECT_EQ(pack_water->drained_faces, std::vector<DomainFace>{DomainFace::Top});
+  EXPECT_EQ(pack_water->drained_faces, std::vector<DomainFace>{DomainFace::ZHigh});
   EXPECT_DOUBLE_EQ(pack_water->unit_weight, 9810);  // not overridden
 
   const StageSpec& shear = c.stages[1];
   const auto& t = std::get<TorsionShearLoading>(shear.loading);
-  EXPECT_DOUBLE_EQ(t.vertical_stress, 50e3);
+  EXPECT_DOUBLE_EQ(t.vertical_stress, 30e3);
   EXPECT_EQ(t.drainage, Drainage::Undrained);
   EXPECT_DOUBLE_EQ(std::get<StrainControl>(t.control.mode).amplitude, 0.01);
   // The torsion stage lasts consolidation + cycles / frequency.
-  EXPECT_DOUBLE_EQ(shear.end.time, 0.05 + 8 / 10.0);
+  EXPECT_DOUBLE_EQ(shear.end.time, 0.05 + 6 / 10.0);
   EXPECT_EQ(shear.records.series.size(), 6u);
   EXPECT_EQ(shear.records.cells.size(), 2u);
   EXPECT_TRUE(stage_water(c, shear)->drained_faces.empty());
@@ -192,7 +192,7 @@ TEST(CaseDefaults, WaterTorsionAndSettlingDefaults) {
   EXPECT_EQ(t.liquefaction.pore_pressure_ratio, 0.95);
   EXPECT_EQ(t.liquefaction.double_amplitude_strain, 0.05);
   EXPECT_FALSE(t.liquefaction.stop);
-  EXPECT_DOUBLE_EQ(c.stages[1].end.time, 8 / 10.0);
+  EXPECT_DOUBLE_EQ(c.stages[1].end.time, 6 / 10.0);
 }
 
 TEST(CaseDefaults, SceneSourceRunsForEver) {
@@ -205,7 +205,7 @@ TEST(CaseDefaults, SceneSourceRunsForEver) {
   EXPECT_DOUBLE_EQ(std::get<PrescribedPressure>(s.drive).value, 100.0);
   // A boiling source without end_time ends with its stage.
   j["stages"][1]["source"].erase("end_time");
-  EXPECT_DOUBLE_EQ(std::get<BoilingLoading>(parse_case(j).stages[1].loading).source.end_time, 1.0);
+  EXPECT_DOUBLE_EQ(std::get<BoilingLoading>(parse_case(j).stages[1].loading).source.end_time, 0.6);
 }
 
 }  // namespace
