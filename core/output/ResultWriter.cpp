@@ -19,11 +19,19 @@ struct ResultWriter::SeriesBuffer {
 
 namespace {
 
+// A name is one or more '/'-separated parts (a stage's series are "<stage>/<series>"); ','
+// separates the names in a series' "columns" attribute.
 void check_name(const std::string& what, const std::string& name) {
-  // '/' would nest groups; ',' separates the names in a series' "columns" attribute.
-  if (name.empty() || name.find_first_of("/,") != std::string::npos || name == "." || name == "..")
+  bool ok = !name.empty() && name.find(',') == std::string::npos;
+  for (std::size_t begin = 0; ok && begin <= name.size();) {
+    const std::size_t end = std::min(name.find('/', begin), name.size());
+    const std::string part = name.substr(begin, end - begin);
+    ok = !part.empty() && part != "." && part != "..";
+    begin = end + 1;
+  }
+  if (!ok)
     throw std::invalid_argument(what + " name '" + name +
-                                "' must be non-empty and must not contain '/' or ','");
+                                "' must be non-empty '/'-separated parts without ',', '.' or '..'");
 }
 
 static_assert(std::is_same_v<std::underlying_type_t<ParticleType>, std::uint8_t>,
@@ -185,7 +193,8 @@ void ResultWriter::append_cell_series(const std::string& name, double time,
 }
 
 std::size_t ResultWriter::write_snapshot(double time, const ParticleArrays& particles,
-                                         std::span<const std::size_t> selection) {
+                                         std::span<const std::size_t> selection,
+                                         const std::string& stage) {
   for (const auto i : selection)
     if (i >= particles.size())
       throw std::invalid_argument("snapshot selection names particle " + std::to_string(i) +
@@ -207,6 +216,7 @@ std::size_t ResultWriter::write_snapshot(double time, const ParticleArrays& part
   }
   file_.set_attribute(group, "time", time);
   file_.set_attribute(group, "count", static_cast<std::int64_t>(count));
+  if (!stage.empty()) file_.set_attribute(group, "stage", stage);
   ++snapshots_;
   if (options_.write_xdmf) {
     if (!xdmf_)

@@ -14,7 +14,7 @@ template <class E>
 using NamedValues = std::span<const std::pair<E, std::string_view>>;
 
 inline constexpr std::pair<DomainFace, std::string_view> kFaces[] = {
-    {DomainFace::XLow, "x_lo"}, {DomainFace::XHigh, "x_hi"},  {DomainFace::YLow, "y_lo"},
+    {DomainFace::XLow, "x_lo"}, {DomainFace::XHigh, "x_hi"}, {DomainFace::YLow, "y_lo"},
     {DomainFace::YHigh, "y_hi"}, {DomainFace::ZLow, "base"}, {DomainFace::ZHigh, "top"}};
 
 inline constexpr std::pair<StageType, std::string_view> kStageTypes[] = {
