@@ -138,7 +138,7 @@ struct StageWater {
 
 enum class Series {
   KineticEnergy,          // J
-  BedHeight,              // m, top of the highest particle above the base
+  BedHeight,              // m, highest top (z + r) of a particle touching a particle or wall
   Porosity,               // -, particle volume over the bed volume, subtracted from 1
   PlatePosition,          // m, x and z of the loading plate's centroid (Fig. 5a)
   ShearDisplacement,      // m, imposed plate displacement along x (Fig. 5b)
