@@ -16,6 +16,7 @@
 
 #include "core/contact/ContactLaw.hpp"
 #include "core/geometry/Domain.hpp"
+#include "core/geometry/LatticePacking.hpp"
 #include "core/geometry/LogNormalRadii.hpp"
 #include "core/geometry/Vec3.hpp"
 #include "core/scene/CaseRun.hpp"
@@ -43,16 +44,8 @@ struct DomainSpec {
 };
 
 // Elements on the corners of a 3-D lattice (the paper's initial grid).
-struct LatticeSpec {
-  std::array<int, 3> counts{};  // elements along x, y, z
-  Vec3 spacing = Vec3::Zero();  // m, between neighbouring corners
-  Vec3 origin = Vec3::Zero();   // m, centre of the first element
-  double jitter = 0.0;          // each corner moved by up to +- jitter x spacing per axis
-  std::int64_t count() const { return std::int64_t{counts[0]} * counts[1] * counts[2]; }
-};
-
 struct ParticleGeneration {
-  LatticeSpec lattice;
+  LatticePacking lattice;
   LogNormalRadii radius;
   std::uint64_t seed = 1;
 };

@@ -109,11 +109,11 @@ LogNormalRadii parse_radius(const json& v, const std::string& path, CaseErrors& 
 }
 
 // Origin is left at NaN when not given: its default needs the domain.
-LatticeSpec parse_lattice(const json& v, const std::string& path, const CaseLimits& limits,
+LatticePacking parse_lattice(const json& v, const std::string& path, const CaseLimits& limits,
                           CaseErrors& errors, bool& valid) {
   ObjectReader r(v, path, "lattice", errors);
   const std::size_t before = errors.size();
-  LatticeSpec lattice;
+  LatticePacking lattice;
   if (const json* c =
           r.take("counts", Need::Required, "elements along x, y, z (3 integers >= 1)")) {
     if (const auto counts = read_int3(*c, r.path_of("counts"), 1, errors)) {
@@ -344,7 +344,7 @@ void check_generation_fits(const SceneSpec& s, ParticleGeneration& g, const std:
                            CaseErrors& errors) {
   const Domain& box = s.domain.box;
   const double r_max = g.radius.max;
-  LatticeSpec& L = g.lattice;
+  LatticePacking& L = g.lattice;
   const std::string lattice_path = path + "/particles/lattice";
   for (int a = 0; a < 3; ++a)
     if (std::isnan(L.origin[a])) L.origin[a] = box.lo[a] + 0.5 * L.spacing[a];

@@ -1,6 +1,5 @@
 #include "core/stages/CaseScene.hpp"
 
-#include "core/geometry/LatticePacking.hpp"
 
 #include <stdexcept>
 
@@ -10,12 +9,7 @@ namespace {
 
 ParticleArrays generate_particles(const CaseDescription& c) {
   const ParticleGeneration& g = *c.scene.particles.generation;
-  LatticePacking lattice;
-  lattice.counts = g.lattice.counts;
-  lattice.spacing = g.lattice.spacing;
-  lattice.origin = g.lattice.origin;
-  lattice.jitter = g.lattice.jitter;
-  return lattice.generate(g.radius, c.scene.particles.density, g.seed);
+  return g.lattice.generate(g.radius, c.scene.particles.density, g.seed);
 }
 
 std::unique_ptr<PoreWaterCoupling> make_water(const CaseDescription& c, const Domain& box) {
