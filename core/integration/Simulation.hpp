@@ -63,6 +63,13 @@ class Simulation {
   void step();
   void run(long long steps);
 
+  // Continues a run from a restart state: its clock, and the forces the particles carry are
+  // those of that state (so they are not evaluated again, which would differ in round-off).
+  void resume_from(double time, long long steps) {
+    time_ = time;
+    steps_ = steps;
+    forces_current_ = true;
+  }
   double time() const { return time_; }
   long long steps_done() const { return steps_; }
   int threads() const { return loop_threads_; }  // what the step loops use

@@ -65,6 +65,7 @@ RunnableScene build_scene(const CaseDescription& c, const RestartState* start, i
                                                        : std::vector<Vec3>{});
     }
     scene.sim->restore_contact_history(std::move(h));
+    scene.sim->resume_from(start->time, start->step);
   }
   return scene;
 }
