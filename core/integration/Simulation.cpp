@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/contact/ShearSpring.hpp"
 #include "core/integration/StableTimeStep.hpp"
 
 namespace liqdem {
@@ -256,25 +257,8 @@ void Simulation::add_pair_forces_range(std::size_t begin, std::size_t end, Vec3*
         continue;
       }
       const Vec3 vt = vrel - vn * nrm;
-      // Rotate the shear spring into the current tangent plane, keeping its length.
-      Vec3 us = shear[k];
-      const double len2 = us.squaredNorm();
-      if (len2 > 0) {
-        us -= us.dot(nrm) * nrm;
-        const double proj2 = us.squaredNorm();
-        if (proj2 > 0) us *= std::sqrt(len2 / proj2);
-      }
-      us += shear_dt * vt;
-      const double ks = ratio * kn;
-      const double cs = sqrt_ratio * cn;
-      Vec3 ft = ks * us + cs * vt;  // on i, along the motion of j relative to i
-      const double ft2 = ft.squaredNorm();
-      const double fmax = mu * fn;
-      if (ft2 > fmax * fmax) {  // Coulomb slip: cap the force, keep the spring consistent with it
-        ft *= fmax / std::sqrt(ft2);
-        us = ks > 0 ? Vec3((ft - cs * vt) / ks) : Vec3::Zero();
-      }
-      shear[k] = us;
+      // On i, along the motion of j relative to i.
+      const Vec3 ft = shear_spring_force(shear[k], nrm, vt, shear_dt, ratio * kn, sqrt_ratio * cn, mu * fn);
       const Vec3 f = ft - fn * nrm;
       const Vec3 tq = nrm.cross(ft);
       fi += f;
@@ -352,24 +336,8 @@ void Simulation::add_wall_forces(double shear_dt) {
         continue;
       }
       const Vec3 vt = vrel - vn * nrm;
-      Vec3 us = w.shear[i];
-      const double len2 = us.squaredNorm();
-      if (len2 > 0) {
-        us -= us.dot(nrm) * nrm;
-        const double proj2 = us.squaredNorm();
-        if (proj2 > 0) us *= std::sqrt(len2 / proj2);
-      }
-      us += shear_dt * vt;
-      const double ks = ratio * kn;
-      const double cs = sqrt_ratio * cn;
-      Vec3 ft = -(ks * us + cs * vt);
-      const double ft2 = ft.squaredNorm();
-      const double fmax = mu * fn;
-      if (ft2 > fmax * fmax) {
-        ft *= fmax / std::sqrt(ft2);
-        us = ks > 0 ? Vec3(-(ft + cs * vt) / ks) : Vec3::Zero();
-      }
-      w.shear[i] = us;
+      // The spring holds the particle's displacement relative to the wall, so the force is reversed.
+      const Vec3 ft = -shear_spring_force(w.shear[i], nrm, vt, shear_dt, ratio * kn, sqrt_ratio * cn, mu * fn);
       const Vec3 f = fn * nrm + ft;
       p.force[i] += f;
       p.torque[i] += (-p.radius[i] * nrm).cross(ft);
