@@ -4,15 +4,7 @@
 
 namespace liqdem {
 
-PoreWaterCoupling::PoreWaterCoupling(PoreWaterGrid grid, const PoreWaterCouplingOptions& options)
-    : grid_(std::move(grid)) {
-  set_options(options);
-}
-
-void PoreWaterCoupling::set_options(const PoreWaterCouplingOptions& options) {
-  validate_porosity_cap(options.porosity_cap);
-  options_ = options;
-}
+PoreWaterCoupling::PoreWaterCoupling(PoreWaterGrid grid, SeepageForceForm form) : grid_(std::move(grid)), form_(form) {}
 
 void PoreWaterCoupling::add_forces(StepContext& ctx) {
   ParticleArrays& particles = ctx.particles;
@@ -25,13 +17,13 @@ void PoreWaterCoupling::add_forces(StepContext& ctx) {
 
   grid_.cell_pressure_gradients(gradient_);
   for (std::size_t c = 0; c < gradient_.size(); ++c)
-    gradient_[c] *= seepage_force_factor(options_.form, grid_.porosity(c), options_.porosity_cap);
+    gradient_[c] *= seepage_force_factor(form_, grid_.porosity(c), grid_.skeleton_porosity_cap());
 
   const double g = ctx.gravity.norm();
   const Vec3 buoyancy_per_volume = g > 0.0 ? Vec3(-grid_.parameters().unit_weight / g * ctx.gravity) : Vec3::Zero();
   const ParticleCellShares& shares = grid_.particle_shares();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > 4096)  // small systems: no thread start-up
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     Vec3 f = Vec3::Zero();
     double inside = 0.0;
@@ -52,7 +44,7 @@ double PoreWaterCoupling::added_stiffness(const ParticleArrays& particles) const
   double min_pore = cell, max_factor = 1.0;
   for (double s : solid) {
     min_pore = std::min(min_pore, cell - s);
-    if (s > 0.0) max_factor = std::max(max_factor, seepage_force_factor(options_.form, 1.0 - s / cell, options_.porosity_cap));
+    if (s > 0.0) max_factor = std::max(max_factor, seepage_force_factor(form_, 1.0 - s / cell, grid_.skeleton_porosity_cap()));
   }
   if (!(min_pore > 0.0)) return std::numeric_limits<double>::infinity();
   double max_volume = 0.0;

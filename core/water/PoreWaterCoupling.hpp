@@ -9,14 +9,11 @@
 
 namespace liqdem {
 
-struct PoreWaterCouplingOptions {
-  SeepageForceForm form = SeepageForceForm::BedVolume;
-  double porosity_cap = 0.6;  // BedVolume form only; see seepage_force_factor and docs/water.md
-};
 
 class PoreWaterCoupling : public StepModel {
  public:
-  explicit PoreWaterCoupling(PoreWaterGrid grid, const PoreWaterCouplingOptions& options = {});
+  // The BedVolume form caps the porosity at grid.skeleton_porosity_cap().
+  explicit PoreWaterCoupling(PoreWaterGrid grid, SeepageForceForm form = SeepageForceForm::BedVolume);
 
   std::string name() const override { return "pore_water"; }
 
@@ -34,12 +31,12 @@ class PoreWaterCoupling : public StepModel {
 
   PoreWaterGrid& grid() { return grid_; }
   const PoreWaterGrid& grid() const { return grid_; }
-  const PoreWaterCouplingOptions& options() const { return options_; }
-  void set_options(const PoreWaterCouplingOptions& options);
+  SeepageForceForm seepage_force_form() const { return form_; }
+  void set_seepage_force_form(SeepageForceForm form) { form_ = form; }
 
  private:
   PoreWaterGrid grid_;
-  PoreWaterCouplingOptions options_;
+  SeepageForceForm form_;
   bool started_ = false;
   std::vector<Vec3> gradient_;  // scratch: per cell, gradP * factor
 };

@@ -71,6 +71,11 @@ void PoreWaterGrid::set_parameters(const WaterParameters& parameters) {
   if (solver_) solver_->factorised = false;
 }
 
+void PoreWaterGrid::set_skeleton_porosity_cap(double porosity) {
+  require(porosity > 0.0 && porosity < 1.0, "skeleton_porosity_cap", porosity, "in (0, 1)");
+  porosity_cap_ = porosity;
+}
+
 void PoreWaterGrid::set_max_explicit_substeps(int n) {
   require(n >= 1, "max_explicit_substeps", n, "at least 1");
   max_explicit_substeps_ = n;
@@ -141,14 +146,14 @@ bool PoreWaterGrid::has_neighbour(std::size_t cell, int axis, int side, std::siz
 
 void PoreWaterGrid::rebuild_topology() {
   faces_.clear();
-  drained_cells_.clear();
+  drained_faces_.clear();
   for (std::size_t a = 0; a < grid_.cell_count(); ++a) {
     const auto c = grid_.ijk(a);
     for (int d = 0; d < 3; ++d) {
       std::size_t b;
-      if (has_neighbour(a, d, +1, b)) faces_.push_back({a, b});
-      if (c[d] == 0 && drained_[2 * d]) drained_cells_.push_back(a);
-      if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1]) drained_cells_.push_back(a);
+      if (has_neighbour(a, d, +1, b)) faces_.push_back({a, b, d});
+      if (c[d] == 0 && drained_[2 * d]) drained_faces_.push_back({a, d, -1});
+      if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1]) drained_faces_.push_back({a, d, +1});
     }
   }
   solver_.reset();
@@ -178,10 +183,45 @@ void PoreWaterGrid::advance(const ParticleArrays& particles, double dt) {
   require(std::isfinite(dt) && dt > 0.0, "time step", dt, "a finite value > 0 s");
   const std::vector<double> old_pore = pore_;
   compute_pore_volume(particles);
+  compute_carried_water(particles, dt);
   if (update_ == WaterUpdate::Explicit)
     explicit_step(old_pore, dt);
   else
     implicit_step(old_pore, dt);
+}
+
+// Water carried with the grains: across each face, n / (1 - n) times the solid volume flux,
+// the flux taken centrally from the two cells' mean grain velocities, n capped as a skeleton.
+// Face-based, so it moves water between cells without creating any.
+void PoreWaterGrid::compute_carried_water(const ParticleArrays& particles, double dt) {
+  const std::size_t n = grid_.cell_count();
+  carried_.assign(n, 0.0);
+  if (transport_ == WaterTransport::FixedCells) return;
+  solid_velocity_.assign(n, Vec3::Zero());
+  for (std::size_t p = 0; p < particles.size(); ++p)
+    for (std::size_t e = shares_.offset[p]; e < shares_.offset[p + 1]; ++e)
+      solid_velocity_[shares_.cell[e]] += shares_.volume[e] * particles.velocity[p];
+  // solid_velocity_ now holds solid volume x mean velocity; per face area that is phi * v * h.
+  const double area_per_volume = grid_.h * grid_.h / grid_.cell_volume();
+  const double cap = porosity_cap_;
+  auto carried_per_solid = [cap](double porosity) {
+    const double n_eff = std::min(porosity, cap);
+    return n_eff / (1.0 - n_eff);
+  };
+  for (const Face& f : faces_) {
+    const double solid_flux = 0.5 * (solid_velocity_[f.a][f.axis] + solid_velocity_[f.b][f.axis]) * area_per_volume * dt;
+    const double porosity = 1.0 - 0.5 * (solid_[f.a] + solid_[f.b]) / grid_.cell_volume();
+    const double w = carried_per_solid(porosity) * solid_flux;  // from a to b
+    carried_[f.a] -= w;
+    carried_[f.b] += w;
+    if (prescribed_[f.a] != prescribed_[f.b]) balance_.injected += prescribed_[f.a] ? w : -w;
+  }
+  for (const DrainedFace& f : drained_faces_) {
+    const double outward_flux = f.side * solid_velocity_[f.cell][f.axis] * area_per_volume * dt;
+    const double w = carried_per_solid(1.0 - solid_[f.cell] / grid_.cell_volume()) * outward_flux;
+    carried_[f.cell] -= w;
+    if (!prescribed_[f.cell]) balance_.drained += w;
+  }
 }
 
 double PoreWaterGrid::explicit_stable_time_step() const { return stable_step_for(pore_); }
@@ -195,7 +235,7 @@ double PoreWaterGrid::stable_step_for(const std::vector<double>& pore) const {
     row[f.a] += T * (prescribed_[f.b] ? 1.0 : 2.0);
     row[f.b] += T * (prescribed_[f.a] ? 1.0 : 2.0);
   }
-  for (std::size_t a : drained_cells_) row[a] += 2.0 * T;
+  for (const DrainedFace& f : drained_faces_) row[f.cell] += 2.0 * T;
   double limit = std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < grid_.cell_count(); ++a)
     if (!prescribed_[a] && row[a] > 0.0) limit = std::min(limit, 2.0 * pore[a] / params_.bulk_modulus / row[a]);
@@ -232,16 +272,17 @@ void PoreWaterGrid::explicit_step(const std::vector<double>& old_pore, double dt
       flow_[f.b] += q;
       if (prescribed_[f.a] != prescribed_[f.b]) balance_.injected += prescribed_[f.a] ? q : -q;
     }
-    for (std::size_t a : drained_cells_) {
-      const double q = 2.0 * T * pressure_[a] * tau;
-      flow_[a] -= q;
-      if (!prescribed_[a]) balance_.drained += q;
+    for (const DrainedFace& f : drained_faces_) {
+      const double q = 2.0 * T * pressure_[f.cell] * tau;
+      flow_[f.cell] -= q;
+      if (!prescribed_[f.cell]) balance_.drained += q;
     }
     for (std::size_t a = 0; a < n; ++a) {
       if (prescribed_[a]) continue;
       const double source = inflow_[a] * tau;
       const double dpv = (pore_[a] - old_pore[a]) / substeps;
-      const double dp = Ew / old_pore[a] * (flow_[a] + source - dpv);  // eq. (1) plus the net inflow
+      // eq. (1) plus the net inflow
+      const double dp = Ew / old_pore[a] * (flow_[a] + source + carried_[a] / substeps - dpv);
       pressure_[a] += dp;
       balance_.injected += source;
       balance_.stored += old_pore[a] * dp / Ew + dpv;
@@ -270,7 +311,7 @@ void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt
   const bool same = s.factorised && s.factor_dt == dt && s.factor_conductance == T && s.factor_storage == storage;
   if (!same) {
     std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(static_cast<std::size_t>(rows) + 4 * faces_.size() + drained_cells_.size());
+    entries.reserve(static_cast<std::size_t>(rows) + 4 * faces_.size() + drained_faces_.size());
     for (std::ptrdiff_t r = 0; r < rows; ++r) entries.emplace_back(r, r, storage[r]);
     for (const Face& f : faces_) {
       const std::ptrdiff_t ra = s.unknown[f.a], rb = s.unknown[f.b];
@@ -281,8 +322,8 @@ void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt
         entries.emplace_back(rb, ra, -dt * T);
       }
     }
-    for (std::size_t a : drained_cells_)
-      if (s.unknown[a] >= 0) entries.emplace_back(s.unknown[a], s.unknown[a], 2.0 * dt * T);
+    for (const DrainedFace& f : drained_faces_)
+      if (s.unknown[f.cell] >= 0) entries.emplace_back(s.unknown[f.cell], s.unknown[f.cell], 2.0 * dt * T);
     s.matrix.resize(rows, rows);
     s.matrix.setFromTriplets(entries.begin(), entries.end());
     if (!s.pattern_analysed) {
@@ -301,7 +342,7 @@ void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt
   s.rhs.resize(rows);
   for (std::ptrdiff_t r = 0; r < rows; ++r) {
     const std::size_t a = s.cell_of_row[r];
-    s.rhs[r] = s.factor_storage[r] * pressure_[a] + (old_pore[a] - pore_[a]) + dt * inflow_[a];
+    s.rhs[r] = s.factor_storage[r] * pressure_[a] + (old_pore[a] - pore_[a]) + dt * inflow_[a] + carried_[a];
   }
   for (const Face& f : faces_) {
     const std::ptrdiff_t ra = s.unknown[f.a], rb = s.unknown[f.b];
@@ -322,8 +363,8 @@ void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt
       const double q = dt * T * (pressure_[f.a] - pressure_[f.b]);
       balance_.injected += prescribed_[f.a] ? q : -q;
     }
-  for (std::size_t a : drained_cells_)
-    if (!prescribed_[a]) balance_.drained += 2.0 * dt * T * pressure_[a];
+  for (const DrainedFace& f : drained_faces_)
+    if (!prescribed_[f.cell]) balance_.drained += 2.0 * dt * T * pressure_[f.cell];
 }
 
 void PoreWaterGrid::cell_pressure_gradients(std::vector<Vec3>& gradient) const {

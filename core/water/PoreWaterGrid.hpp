@@ -28,6 +28,18 @@ enum class WaterUpdate {
   Implicit,  // backward Euler, one sparse LDL^T solve per step; stable for any Ew, k, dt
 };
 
+// How water moves between the fixed cells.
+enum class WaterTransport {
+  // The paper's: only by Darcy flow between cells. On fixed cells this makes Darcy's flux the
+  // total water flux, so a deforming skeleton is misrepresented: undrained compression gives
+  // Ew (1 - n) eps / n instead of Ew eps / n, consolidation runs 1 / (1 - n) too fast.
+  FixedCells,
+  // Darcy flow relative to the grains plus the water the skeleton carries across each face,
+  // n / (1 - n) times the solid volume flux (central, from the cells' mean grain velocities).
+  // Reproduces Skempton's B and Terzaghi's consolidation. Default.
+  WithSkeleton,
+};
+
 enum class DomainFace { XLow, XHigh, YLow, YHigh, ZLow, ZHigh };
 
 // Water volumes [m^3] accumulated since construction or reset_balance(). Stored is the change of
@@ -55,6 +67,12 @@ class PoreWaterGrid {
   const WaterParameters& parameters() const { return params_; }
   void set_update(WaterUpdate update) { update_ = update; }
   WaterUpdate update() const { return update_; }
+  void set_transport(WaterTransport transport) { transport_ = transport; }
+  WaterTransport transport() const { return transport_; }
+  // Porosity above which a cell is not treated as a granular skeleton: the water carried per
+  // unit solid flux, and the BedVolume seepage factor, use at most this porosity (default 0.6).
+  void set_skeleton_porosity_cap(double porosity);
+  double skeleton_porosity_cap() const { return porosity_cap_; }
   // Largest number of explicit sub-steps per advance() before it refuses (default 100).
   void set_max_explicit_substeps(int n);
   // Faces are impermeable unless drained (P = 0 on the face, half a cell from the last centre).
@@ -73,8 +91,8 @@ class PoreWaterGrid {
   // Solid and pore volumes from the particles, taken as the reference PV(t-1) without any pressure
   // change (start of a run, or particles added/removed). Throws if a cell has no pore volume.
   void reset_pore_volume(const ParticleArrays& particles);
-  // One water step of length dt to the particles' current positions: eq. (1) for the pore volume
-  // change, Darcy flow, sources. Throws std::runtime_error if the explicit update would need more
+  // One water step of length dt to the particles' current positions (their velocities give the
+  // water the skeleton carries): eq. (1) for the pore volume change, Darcy flow, sources. Throws std::runtime_error if the explicit update would need more
   // than the allowed sub-steps (message gives the stable step), or if a cell loses all pore volume.
   void advance(const ParticleArrays& particles, double dt);
 
@@ -104,12 +122,18 @@ class PoreWaterGrid {
 
  private:
   struct Face {
-    std::size_t a, b;
+    std::size_t a, b;  // b is a's neighbour on the + side of axis
+    int axis;
+  };
+  struct DrainedFace {
+    std::size_t cell;
+    int axis, side;  // side -1: the face at the low end of axis, +1: the high end
   };
   struct ImplicitSolver;
 
   void rebuild_topology();
   void compute_pore_volume(const ParticleArrays& particles);
+  void compute_carried_water(const ParticleArrays& particles, double dt);
   void explicit_step(const std::vector<double>& old_pore, double dt);
   void implicit_step(const std::vector<double>& old_pore, double dt);
   double conductance() const;
@@ -120,15 +144,19 @@ class PoreWaterGrid {
   CellGrid grid_;
   WaterParameters params_;
   WaterUpdate update_;
+  WaterTransport transport_ = WaterTransport::WithSkeleton;
+  double porosity_cap_ = 0.6;
   int max_explicit_substeps_ = 100;
   bool drained_[6] = {false, false, false, false, false, false};
   bool have_pore_volume_ = false;
 
   std::vector<double> pressure_, solid_, pore_, inflow_;
+  std::vector<double> carried_;  // water carried into each cell by the skeleton this step
+  std::vector<Vec3> solid_velocity_;
   ParticleCellShares shares_;
   std::vector<char> prescribed_;
   std::vector<Face> faces_;                // face-adjacent pairs, each physical face once
-  std::vector<std::size_t> drained_cells_; // one entry per drained face of a cell
+  std::vector<DrainedFace> drained_faces_;
   std::vector<double> flow_;               // scratch for the explicit update
   std::unique_ptr<ImplicitSolver> solver_;
   WaterVolumeBalance balance_;

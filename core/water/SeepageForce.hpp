@@ -2,8 +2,6 @@
 // Eq. (2) of Meguro & Ravichandran, Fs = i * gamma_w * V, in its two readings. With the excess
 // pressure gradient grad P, i * gamma_w = -grad P, so Fs = -grad P * V * factor.
 #include <algorithm>
-#include <stdexcept>
-#include <string>
 
 namespace liqdem {
 
@@ -23,11 +21,6 @@ enum class SeepageForceForm {
 inline double seepage_force_factor(SeepageForceForm form, double porosity, double porosity_cap) {
   if (form == SeepageForceForm::ParticleVolume) return 1.0;
   return 1.0 / (1.0 - std::min(porosity, porosity_cap));
-}
-
-inline void validate_porosity_cap(double porosity_cap) {
-  if (!(porosity_cap > 0.0 && porosity_cap < 1.0))
-    throw std::invalid_argument("water seepage porosity_cap must be in (0, 1), got " + std::to_string(porosity_cap));
 }
 
 }  // namespace liqdem

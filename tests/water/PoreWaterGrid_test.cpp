@@ -315,7 +315,10 @@ double closed_system_residual(WaterUpdate update, double Ew, double k, double& m
       for (std::size_t c = 0; c < v.size(); ++c) v[c] = grid.pore_volume(c);
       return v;
     }();
-    for (auto& x : p.position) x += Vec3(jitter(rng), jitter(rng), jitter(rng));
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      p.velocity[q] = Vec3(jitter(rng), jitter(rng), jitter(rng)) / 1e-4;  // carries water too
+      p.position[q] += 1e-4 * p.velocity[q];
+    }
     grid.advance(p, 1e-4);
     for (std::size_t c = 0; c < before.size(); ++c) moved_volume += std::abs(grid.pore_volume(c) - before[c]);
   }
@@ -325,6 +328,40 @@ double closed_system_residual(WaterUpdate update, double Ew, double k, double& m
 }
 
 }  // namespace
+
+TEST(PoreWaterGrid, UndrainedCompressionOfASkeletonGivesEwTimesStrainOverPorosity) {
+  // A column compressed affinely (z -> z (1 - eps), velocity -eps z / dt), k = 0. Lagrangian
+  // (Skempton, rigid grains): dP = Ew eps / n. Fixed cells see only the solid entering them,
+  // (1 - n) eps V, so the paper's transport gives Ew (1 - n) eps / n; carrying the water with the
+  // grains restores Ew eps / n. The lattice (16 spheres per layer, 4 layers per cell, spacing s)
+  // puts one layer a distance delta above each face with delta^2 = r^2 - 4 r^3 / (3 s), so a face
+  // cuts the same solid fraction as the volume holds, as in a random packing. Tolerance 1e-3:
+  // second-order terms in eps = 1e-5 and the lattice's O(eps) shift of delta.
+  const int N = 6;
+  const double h = 0.04, s = h / 4, r = 0.45 * s, delta = std::sqrt(r * r - 4 * r * r * r / (3 * s));
+  const double eps = 1e-5, dt = 1.0, Ew = 1e8;
+  for (WaterTransport transport : {WaterTransport::WithSkeleton, WaterTransport::FixedCells}) {
+    PoreWaterGrid grid(box(Vec3(h, h, N * h), true), h, water(Ew, 0.0));
+    grid.set_transport(transport);
+    grid.set_skeleton_porosity_cap(0.9);  // the lattice (n = 0.62) is looser than the default cap
+    ParticleArrays p;
+    for (int k = 0; k < 4 * N; ++k)
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) p.add(Vec3((i + 0.5) * s, (j + 0.5) * s, (k / 4) * h + delta + (k % 4) * s), r, 2650.0);
+    grid.reset_pore_volume(p);
+    const double n = grid.porosity(2);
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      p.velocity[q] = Vec3(0, 0, -eps * p.position[q].z() / dt);
+      p.position[q] += dt * p.velocity[q];
+    }
+    grid.advance(p, dt);
+    const double expected = transport == WaterTransport::WithSkeleton ? Ew * eps / n : Ew * (1 - n) * eps / n;
+    // Cells whose neighbours hold the same solid (the top cell has no layer reaching in from above).
+    for (int c = 1; c < N - 2; ++c) EXPECT_NEAR(grid.pressure(c), expected, 1e-3 * expected) << c;
+    std::printf("%s: interior dP / (Ew eps / n) = %.4f (n = %.3f)\n",
+                transport == WaterTransport::WithSkeleton ? "with skeleton" : "fixed cells  ", grid.pressure(2) / (Ew * eps / n), n);
+  }
+}
 
 TEST(PoreWaterGrid, ClosedSystemConservesWaterVolume) {
   // Stored change must be zero up to round-off of the sums of O(|dPV|) terms (1e-12 of the
