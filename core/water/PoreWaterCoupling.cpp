@@ -4,7 +4,8 @@
 
 namespace liqdem {
 
-PoreWaterCoupling::PoreWaterCoupling(PoreWaterGrid grid, SeepageForceForm form) : grid_(std::move(grid)), form_(form) {}
+PoreWaterCoupling::PoreWaterCoupling(PoreWaterGrid grid, const PoreWaterCouplingOptions& options)
+    : grid_(std::move(grid)), options_(options) {}
 
 void PoreWaterCoupling::add_forces(StepContext& ctx) {
   ParticleArrays& particles = ctx.particles;
@@ -17,7 +18,7 @@ void PoreWaterCoupling::add_forces(StepContext& ctx) {
 
   grid_.cell_pressure_gradients(gradient_);
   for (std::size_t c = 0; c < gradient_.size(); ++c)
-    gradient_[c] *= seepage_force_factor(form_, grid_.porosity(c), grid_.skeleton_porosity_cap());
+    gradient_[c] *= seepage_force_factor(options_.form, grid_.porosity(c), grid_.skeleton_porosity_cap());
 
   const double g = ctx.gravity.norm();
   const Vec3 buoyancy_per_volume = g > 0.0 ? Vec3(-grid_.parameters().unit_weight / g * ctx.gravity) : Vec3::Zero();
@@ -44,12 +45,20 @@ double PoreWaterCoupling::added_stiffness(const ParticleArrays& particles) const
   double min_pore = cell, max_factor = 1.0;
   for (double s : solid) {
     min_pore = std::min(min_pore, cell - s);
-    if (s > 0.0) max_factor = std::max(max_factor, seepage_force_factor(form_, 1.0 - s / cell, grid_.skeleton_porosity_cap()));
+    if (s > 0.0) max_factor = std::max(max_factor, seepage_force_factor(options_.form, 1.0 - s / cell, grid_.skeleton_porosity_cap()));
   }
   if (!(min_pore > 0.0)) return std::numeric_limits<double>::infinity();
-  double max_volume = 0.0;
-  for (std::size_t p = 0; p < particles.size(); ++p) max_volume = std::max(max_volume, particles.volume(p));
-  return 2.0 * max_volume * max_factor * grid_.parameters().bulk_modulus * grid_.cells().h / min_pore;
+  // Per particle k_p = 2 V_p f Ew h / PV_min. The DEM's stable step divides the added stiffness by
+  // the lightest moving mass, so return m_min * max(k_p / m_p): exact for that particle, and the
+  // same bound on omega^2 for every other one.
+  double max_ratio = 0.0, min_mass = std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    if (particles.inv_mass[p] == 0.0) continue;
+    min_mass = std::min(min_mass, particles.mass[p]);
+    max_ratio = std::max(max_ratio, particles.volume(p) / particles.mass[p]);
+  }
+  if (max_ratio == 0.0) return 0.0;
+  return min_mass * max_ratio * 2.0 * max_factor * grid_.parameters().bulk_modulus * grid_.cells().h / min_pore;
 }
 
 }  // namespace liqdem

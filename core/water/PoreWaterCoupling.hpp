@@ -10,10 +10,14 @@
 namespace liqdem {
 
 
+struct PoreWaterCouplingOptions {
+  // The BedVolume form caps the porosity at the grid's skeleton_porosity_cap().
+  SeepageForceForm form = SeepageForceForm::BedVolume;
+};
+
 class PoreWaterCoupling : public StepModel {
  public:
-  // The BedVolume form caps the porosity at grid.skeleton_porosity_cap().
-  explicit PoreWaterCoupling(PoreWaterGrid grid, SeepageForceForm form = SeepageForceForm::BedVolume);
+  explicit PoreWaterCoupling(PoreWaterGrid grid, const PoreWaterCouplingOptions& options = {});
 
   std::string name() const override { return "pore_water"; }
 
@@ -24,19 +28,20 @@ class PoreWaterCoupling : public StepModel {
   void add_forces(StepContext& ctx) override;
 
   // Upper bound of the stiffness the water couples to a particle, undrained (no flow):
-  // 2 V_p f Ew h / PV_min, from the collective mode of all particles straddling one cell face
-  // (docs/water.md). k / m is the same for every particle of one density; this returns the
-  // value for the largest particle. Ew is the current stage's.
+  // k_p = 2 V_p f Ew h / PV_min (f the seepage factor), from the collective mode of all particles
+  // straddling one cell face (docs/water.md). Returned as m_min * max(k_p / m_p) over moving
+  // particles, which is what the stable step (omega^2 = k / m_min) needs. Ew is the current
+  // stage's: query again after set_parameters.
   double added_stiffness(const ParticleArrays& particles) const override;
 
   PoreWaterGrid& grid() { return grid_; }
   const PoreWaterGrid& grid() const { return grid_; }
-  SeepageForceForm seepage_force_form() const { return form_; }
-  void set_seepage_force_form(SeepageForceForm form) { form_ = form; }
+  const PoreWaterCouplingOptions& options() const { return options_; }
+  void set_options(const PoreWaterCouplingOptions& options) { options_ = options; }
 
  private:
   PoreWaterGrid grid_;
-  SeepageForceForm form_;
+  PoreWaterCouplingOptions options_;
   bool started_ = false;
   std::vector<Vec3> gradient_;  // scratch: per cell, gradP * factor
 };

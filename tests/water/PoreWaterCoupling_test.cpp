@@ -78,7 +78,7 @@ TEST(PoreWaterCoupling, UpwardSeepageForceAndTheCriticalGradient) {
     grid.set_drained(DomainFace::ZHigh);
     grid.set_prescribed_pressure(0, 100.0);
     grid.set_skeleton_porosity_cap(0.9);  // the lattice is looser (n = 0.64) than the default cap
-    PoreWaterCoupling model(std::move(grid), form);
+    PoreWaterCoupling model(std::move(grid), {form});
     ParticleArrays p = lattice_bed(h, N, 0.0022, rho_s);
     step(model, p, d, 1e4);  // first call: reference pore volumes
     step(model, p, d, 1e4);  // each backward-Euler step cuts the distance to steady state by
@@ -119,7 +119,7 @@ TEST(PoreWaterCoupling, ForceIsContinuousAsAParticleCrossesCells) {
   ParticleArrays background;  // makes the porosity (and the BedVolume factor) vary by cell
   for (int i = 0; i < 60; ++i) background.add(Vec3(0.3 * (u(rng) + 100) / 200, 0.3 * (u(rng) + 100) / 200, 0.3 * (u(rng) + 100) / 200), 0.02, 2650.0);
   grid.set_skeleton_porosity_cap(0.9);
-  PoreWaterCoupling model(std::move(grid), SeepageForceForm::BedVolume);
+  PoreWaterCoupling model(std::move(grid), {SeepageForceForm::BedVolume});
   auto max_jump = [&](double ds) {
     double jump = 0.0;
     Vec3 prev = Vec3::Zero();
