@@ -1,6 +1,7 @@
 #include "core/water/PoreWaterCoupling.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace liqdem {
 
@@ -16,9 +17,10 @@ void PoreWaterCoupling::add_forces(StepContext& ctx) {
     grid_.advance(particles, ctx.dt);
   }
 
-  grid_.cell_pressure_gradients(gradient_);
-  for (std::size_t c = 0; c < gradient_.size(); ++c)
-    gradient_[c] *= seepage_force_factor(options_.form, grid_.porosity(c), grid_.skeleton_porosity_cap());
+  grid_.face_pressure_gradients(low_, high_);
+  factor_.resize(grid_.cells().cell_count());
+  for (std::size_t c = 0; c < factor_.size(); ++c)
+    factor_[c] = seepage_force_factor(options_.form, grid_.porosity(c), grid_.skeleton_porosity_cap());
 
   const double g = ctx.gravity.norm();
   const Vec3 buoyancy_per_volume = g > 0.0 ? Vec3(-grid_.parameters().unit_weight / g * ctx.gravity) : Vec3::Zero();
@@ -26,14 +28,79 @@ void PoreWaterCoupling::add_forces(StepContext& ctx) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
 #pragma omp parallel for schedule(static) if (n > 4096)  // small systems: no thread start-up
   for (std::ptrdiff_t p = 0; p < n; ++p) {
-    Vec3 f = Vec3::Zero();
-    double inside = 0.0;
+    double inside = 0.0, weighted = 0.0;  // volume in the grid, and times the seepage factor
     for (std::size_t e = shares.offset[p]; e < shares.offset[p + 1]; ++e) {
-      f -= shares.volume[e] * gradient_[shares.cell[e]];
       inside += shares.volume[e];
+      weighted += shares.volume[e] * factor_[shares.cell[e]];
     }
-    particles.force[p] += f + inside * buoyancy_per_volume;
+    if (inside == 0.0) continue;
+    particles.force[p] += inside * buoyancy_per_volume - weighted * gradient_at(particles.position[p]);
   }
+}
+
+namespace {
+
+// Where x lies along one axis: the cell i containing it with the fraction w across it (for the
+// face gradients), and the two cell centres bracketing it with weights (for the transverse
+// interpolation). Clamped inside the grid, wrapped on a periodic axis.
+struct AxisPosition {
+  int cell;
+  double across;
+  int centre[2];
+  double weight[2];
+};
+
+AxisPosition axis_position(const CellGrid& grid, int axis, double x) {
+  const int n = grid.n[axis];
+  const double u = (x - grid.lo[axis]) * grid.inv_h;
+  AxisPosition a;
+  a.cell = static_cast<int>(std::floor(u));
+  a.across = u - a.cell;
+  const int below = static_cast<int>(std::floor(u - 0.5));
+  const double t = u - 0.5 - below;
+  a.centre[0] = below;
+  a.centre[1] = below + 1;
+  a.weight[0] = 1.0 - t;
+  a.weight[1] = t;
+  if (grid.is_periodic(axis)) {
+    auto wrap = [n](int i) { return ((i % n) + n) % n; };
+    a.cell = wrap(a.cell);
+    a.centre[0] = wrap(a.centre[0]);
+    a.centre[1] = wrap(a.centre[1]);
+    return a;
+  }
+  if (a.cell < 0) {
+    a.cell = 0;
+    a.across = 0.0;
+  } else if (a.cell > n - 1) {
+    a.cell = n - 1;
+    a.across = 1.0;
+  }
+  a.centre[0] = std::clamp(a.centre[0], 0, n - 1);
+  a.centre[1] = std::clamp(a.centre[1], 0, n - 1);
+  return a;
+}
+
+}  // namespace
+
+Vec3 PoreWaterCoupling::gradient_at(const Vec3& x) const {
+  const CellGrid& grid = grid_.cells();
+  const AxisPosition pos[3] = {axis_position(grid, 0, x.x()), axis_position(grid, 1, x.y()), axis_position(grid, 2, x.z())};
+  Vec3 g = Vec3::Zero();
+  for (int d = 0; d < 3; ++d) {
+    const int e1 = (d + 1) % 3, e2 = (d + 2) % 3;
+    const double w = pos[d].across;
+    for (int p = 0; p < 2; ++p)
+      for (int q = 0; q < 2; ++q) {
+        int ijk[3];
+        ijk[d] = pos[d].cell;
+        ijk[e1] = pos[e1].centre[p];
+        ijk[e2] = pos[e2].centre[q];
+        const std::size_t c = grid.index(ijk[0], ijk[1], ijk[2]);
+        g[d] += pos[e1].weight[p] * pos[e2].weight[q] * ((1.0 - w) * low_[c][d] + w * high_[c][d]);
+      }
+  }
+  return g;
 }
 
 double PoreWaterCoupling::added_stiffness(const ParticleArrays& particles) const {
@@ -48,9 +115,14 @@ double PoreWaterCoupling::added_stiffness(const ParticleArrays& particles) const
     if (s > 0.0) max_factor = std::max(max_factor, seepage_force_factor(options_.form, 1.0 - s / cell, grid_.skeleton_porosity_cap()));
   }
   if (!(min_pore > 0.0)) return std::numeric_limits<double>::infinity();
-  // Per particle k_p = 2 V_p f Ew h / PV_min. The DEM's stable step divides the added stiffness by
-  // the lightest moving mass, so return m_min * max(k_p / m_p): exact for that particle, and the
-  // same bound on omega^2 for every other one.
+  // Infinity-norm bound on the undrained response to displacements of at most delta: a cell's
+  // solid changes by at most 6 h^2 delta through its faces, plus the carried water r 6 h^2 delta
+  // (r = n / (1 - n) at the porosity cap, 0 for fixed cells), so |dP| <= Ew 6 h^2 delta (1 + r) / PV;
+  // an interpolated face gradient changes by at most 2 |dP| / h; a particle's force by V_p f times
+  // that. So k_p = 12 (1 + r) V_p f Ew h / PV_min. The DEM's stable step divides the added
+  // stiffness by the lightest moving mass, so return m_min * max(k_p / m_p).
+  const double cap = grid_.skeleton_porosity_cap();
+  const double r = grid_.transport() == WaterTransport::WithSkeleton ? cap / (1.0 - cap) : 0.0;
   double max_ratio = 0.0, min_mass = std::numeric_limits<double>::infinity();
   for (std::size_t p = 0; p < particles.size(); ++p) {
     if (particles.inv_mass[p] == 0.0) continue;
@@ -58,7 +130,8 @@ double PoreWaterCoupling::added_stiffness(const ParticleArrays& particles) const
     max_ratio = std::max(max_ratio, particles.volume(p) / particles.mass[p]);
   }
   if (max_ratio == 0.0) return 0.0;
-  return min_mass * max_ratio * 2.0 * max_factor * grid_.parameters().bulk_modulus * grid_.cells().h / min_pore;
+  return min_mass * max_ratio * 12.0 * (1.0 + r) * max_factor * grid_.parameters().bulk_modulus * grid_.cells().h /
+         min_pore;
 }
 
 }  // namespace liqdem

@@ -23,15 +23,16 @@ class PoreWaterCoupling : public StepModel {
 
   // First call: takes the current pore volumes as reference (no pressure change). Later calls:
   // advances the water by ctx.dt to the particles' positions. Then adds to every particle
-  //   seepage  -sum_c v_pc * gradP_c * factor_c   (v_pc: its exact volume in cell c), and
+  //   seepage  -gradP(x_p) * sum_c v_pc factor_c  (v_pc: its exact volume in cell c), and
   //   buoyancy -rho_w * (its volume in the grid) * g, rho_w = gamma_w / |g|.
   void add_forces(StepContext& ctx) override;
 
   // Upper bound of the stiffness the water couples to a particle, undrained (no flow):
-  // k_p = 2 V_p f Ew h / PV_min (f the seepage factor), from the collective mode of all particles
-  // straddling one cell face (docs/water.md). Returned as m_min * max(k_p / m_p) over moving
-  // particles, which is what the stable step (omega^2 = k / m_min) needs. Ew is the current
-  // stage's: query again after set_parameters.
+  // k_p = 12 (1 + r) V_p f Ew h / PV_min, an infinity-norm bound of the force response to
+  // particle displacements (f the seepage factor, r the water carried per unit solid flux;
+  // docs/water.md). Returned as m_min * max(k_p / m_p) over moving particles, which is what the
+  // stable step (omega^2 = k / m_min) needs. Ew is the current stage's: query again after
+  // set_parameters.
   double added_stiffness(const ParticleArrays& particles) const override;
 
   PoreWaterGrid& grid() { return grid_; }
@@ -43,7 +44,13 @@ class PoreWaterCoupling : public StepModel {
   PoreWaterGrid grid_;
   PoreWaterCouplingOptions options_;
   bool started_ = false;
-  std::vector<Vec3> gradient_;  // scratch: per cell, gradP * factor
+  // Pressure gradient at x: component d linear along d between the two face gradients of the
+  // cell holding x, bilinear across d between cell centres. Continuous, exact for a linear P,
+  // and, unlike a cell-centred central difference, not blind to odd-even pressure modes.
+  Vec3 gradient_at(const Vec3& x) const;
+
+  std::vector<Vec3> low_, high_;  // scratch: face pressure gradients per cell
+  std::vector<double> factor_;    // scratch: seepage factor per cell
 };
 
 }  // namespace liqdem

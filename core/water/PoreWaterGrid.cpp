@@ -190,37 +190,34 @@ void PoreWaterGrid::advance(const ParticleArrays& particles, double dt) {
     implicit_step(old_pore, dt);
 }
 
-// Water carried with the grains: across each face, n / (1 - n) times the solid volume flux,
-// the flux taken centrally from the two cells' mean grain velocities, n capped as a skeleton.
-// Face-based, so it moves water between cells without creating any.
+// Water carried with the grains: across each face, its pore area times the grains' mean
+// normal velocity there, i.e. (A - A_solid) / A_solid times the solid volume flux (exact sections
+// times velocities). The ratio is capped at n / (1 - n) of the skeleton porosity cap, so a lone
+// grain crossing a face does not drag a face's worth of water. Face-based: water moves between
+// cells and none is created; at a drained face it comes from or goes to the reservoir beyond.
 void PoreWaterGrid::compute_carried_water(const ParticleArrays& particles, double dt) {
   const std::size_t n = grid_.cell_count();
   carried_.assign(n, 0.0);
   if (transport_ == WaterTransport::FixedCells) return;
-  solid_velocity_.assign(n, Vec3::Zero());
-  for (std::size_t p = 0; p < particles.size(); ++p)
-    for (std::size_t e = shares_.offset[p]; e < shares_.offset[p + 1]; ++e)
-      solid_velocity_[shares_.cell[e]] += shares_.volume[e] * particles.velocity[p];
-  // solid_velocity_ now holds solid volume x mean velocity; per face area that is phi * v * h.
-  const double area_per_volume = grid_.h * grid_.h / grid_.cell_volume();
-  const double cap = porosity_cap_;
-  auto carried_per_solid = [cap](double porosity) {
-    const double n_eff = std::min(porosity, cap);
-    return n_eff / (1.0 - n_eff);
+  accumulate_solid_face_flux(grid_, particles, dt, face_flux_);
+  const double face = grid_.h * grid_.h;
+  const double max_ratio = porosity_cap_ / (1.0 - porosity_cap_);
+  auto carried = [&](double solid_area, double solid_flux) {
+    if (solid_area <= 0.0) return 0.0;
+    return std::min((face - solid_area) / solid_area, max_ratio) * solid_flux * dt;
   };
   for (const Face& f : faces_) {
-    const double solid_flux = 0.5 * (solid_velocity_[f.a][f.axis] + solid_velocity_[f.b][f.axis]) * area_per_volume * dt;
-    const double porosity = 1.0 - 0.5 * (solid_[f.a] + solid_[f.b]) / grid_.cell_volume();
-    const double w = carried_per_solid(porosity) * solid_flux;  // from a to b
+    const double w = carried(face_flux_.low_area[f.b][f.axis], face_flux_.low_flux[f.b][f.axis]);  // from a to b
     carried_[f.a] -= w;
     carried_[f.b] += w;
     if (prescribed_[f.a] != prescribed_[f.b]) balance_.injected += prescribed_[f.a] ? w : -w;
   }
   for (const DrainedFace& f : drained_faces_) {
-    const double outward_flux = f.side * solid_velocity_[f.cell][f.axis] * area_per_volume * dt;
-    const double w = carried_per_solid(1.0 - solid_[f.cell] / grid_.cell_volume()) * outward_flux;
-    carried_[f.cell] -= w;
-    if (!prescribed_[f.cell]) balance_.drained += w;
+    const double outward = f.side > 0 ? carried(face_flux_.high_boundary_area[f.cell][f.axis],
+                                                face_flux_.high_boundary_flux[f.cell][f.axis])
+                                      : -carried(face_flux_.low_area[f.cell][f.axis], face_flux_.low_flux[f.cell][f.axis]);
+    carried_[f.cell] -= outward;
+    if (!prescribed_[f.cell]) balance_.drained += outward;
   }
 }
 
@@ -367,24 +364,23 @@ void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt
     if (!prescribed_[f.cell]) balance_.drained += 2.0 * dt * T * pressure_[f.cell];
 }
 
-void PoreWaterGrid::cell_pressure_gradients(std::vector<Vec3>& gradient) const {
+void PoreWaterGrid::face_pressure_gradients(std::vector<Vec3>& low, std::vector<Vec3>& high) const {
   const std::size_t n = grid_.cell_count();
-  gradient.assign(n, Vec3::Zero());
+  low.assign(n, Vec3::Zero());
+  high.assign(n, Vec3::Zero());
   const double h = grid_.h;
-  for (std::size_t a = 0; a < n; ++a) {
+  for (std::size_t a = 0; a < n; ++a)
     for (int d = 0; d < 3; ++d) {
-      double sum = 0.0;
-      for (int side : {-1, +1}) {
-        std::size_t b;
-        if (has_neighbour(a, d, side, b)) {
-          sum += side * (pressure_[b] - pressure_[a]) / h;
-        } else {
-          if (drained_[2 * d + (side > 0)]) sum += side * (0.0 - pressure_[a]) / (0.5 * h);
-        }
-      }
-      gradient[a][d] = 0.5 * sum;
+      std::size_t b;
+      if (has_neighbour(a, d, -1, b))
+        low[a][d] = (pressure_[a] - pressure_[b]) / h;
+      else if (drained_[2 * d])
+        low[a][d] = pressure_[a] / (0.5 * h);
+      if (has_neighbour(a, d, +1, b))
+        high[a][d] = (pressure_[b] - pressure_[a]) / h;
+      else if (drained_[2 * d + 1])
+        high[a][d] = -pressure_[a] / (0.5 * h);
     }
-  }
 }
 
 }  // namespace liqdem

@@ -9,6 +9,7 @@
 #include "core/geometry/Domain.hpp"
 #include "core/geometry/ParticleArrays.hpp"
 #include "core/water/CellGrid.hpp"
+#include "core/water/SolidFaceFlux.hpp"
 #include "core/water/SolidVolumeInCell.hpp"
 
 namespace liqdem {
@@ -34,8 +35,8 @@ enum class WaterTransport {
   // total water flux, so a deforming skeleton is misrepresented: undrained compression gives
   // Ew (1 - n) eps / n instead of Ew eps / n, consolidation runs 1 / (1 - n) too fast.
   FixedCells,
-  // Darcy flow relative to the grains plus the water the skeleton carries across each face,
-  // n / (1 - n) times the solid volume flux (central, from the cells' mean grain velocities).
+  // Darcy flow relative to the grains plus the water the skeleton carries across each face:
+  // its pore area times the grains' normal velocity (SolidFaceFlux).
   // Reproduces Skempton's B and Terzaghi's consolidation. Default.
   WithSkeleton,
 };
@@ -69,8 +70,9 @@ class PoreWaterGrid {
   WaterUpdate update() const { return update_; }
   void set_transport(WaterTransport transport) { transport_ = transport; }
   WaterTransport transport() const { return transport_; }
-  // Porosity above which a cell is not treated as a granular skeleton: the water carried per
-  // unit solid flux, and the BedVolume seepage factor, use at most this porosity (default 0.6).
+  // Porosity above which a cell or face is not treated as a granular skeleton: the water carried
+  // per unit solid flux is at most cap / (1 - cap), and the BedVolume seepage factor uses at most
+  // this porosity (default 0.6).
   void set_skeleton_porosity_cap(double porosity);
   double skeleton_porosity_cap() const { return porosity_cap_; }
   // Largest number of explicit sub-steps per advance() before it refuses (default 100).
@@ -111,9 +113,9 @@ class PoreWaterGrid {
   double porosity(std::size_t cell) const { return pore_[cell] / grid_.cell_volume(); }
   // PV / V_solid; +infinity for a cell without solid.
   double void_ratio(std::size_t cell) const;
-  // Pressure gradient at each cell centre [Pa/m]: per axis the mean of the two face gradients
-  // (interior: (P_b - P_a)/h; drained face: P over h/2; impermeable face: 0).
-  void cell_pressure_gradients(std::vector<Vec3>& gradient) const;
+  // Pressure gradient [Pa/m] across each cell's low and high face per axis: interior
+  // (P_high - P_low) / h; drained face P over h/2; impermeable face 0.
+  void face_pressure_gradients(std::vector<Vec3>& low, std::vector<Vec3>& high) const;
   // Each particle's volume in each cell, from the last reset_pore_volume/advance.
   const ParticleCellShares& particle_shares() const { return shares_; }
 
@@ -152,7 +154,7 @@ class PoreWaterGrid {
 
   std::vector<double> pressure_, solid_, pore_, inflow_;
   std::vector<double> carried_;  // water carried into each cell by the skeleton this step
-  std::vector<Vec3> solid_velocity_;
+  SolidFaceFlux face_flux_;
   ParticleCellShares shares_;
   std::vector<char> prescribed_;
   std::vector<Face> faces_;                // face-adjacent pairs, each physical face once

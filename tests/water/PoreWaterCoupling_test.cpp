@@ -140,25 +140,37 @@ TEST(PoreWaterCoupling, ForceIsContinuousAsAParticleCrossesCells) {
 TEST(PoreWaterCoupling, AddedStiffnessBoundsTheUndrainedFaceMode) {
   // All particles straddling the face between two closed cells move together by delta (k = 0:
   // undrained): one cell is compressed, the other expanded; the restoring force per particle is
-  // k delta. added_stiffness must bound it, and not by more than the 2 h^2 / A_face it assumes.
-  const Domain d = box(Vec3(2, 1, 1), false);
-  PoreWaterCoupling model(PoreWaterGrid(d, 1.0, water(1e6, 0.0)));
-  ParticleArrays p;
-  for (int j = 0; j < 4; ++j)
-    for (int k = 0; k < 4; ++k) p.add(Vec3(1.0, 0.125 + 0.25 * j, 0.125 + 0.25 * k), 0.12, 2650.0);
-  const double bound = model.added_stiffness(p);
-  step(model, p, d, 1e-3);
-  std::vector<Vec3> before = p.force;
-  const double delta = 1e-5;
-  for (auto& x : p.position) x.x() += delta;
-  step(model, p, d, 1e-3);
-  double restoring = 0.0;
-  for (std::size_t q = 0; q < p.size(); ++q) restoring -= (p.force[q].x() - before[q].x());
-  const double measured = restoring / (p.size() * delta);
-  std::printf("face mode stiffness %.4e N/m, added_stiffness %.4e N/m\n", measured, bound);
-  EXPECT_GT(measured, 0.0);
-  EXPECT_LE(measured, bound);
-  EXPECT_GE(measured, bound / 4.0);
+  // k delta. added_stiffness must bound it. It is an infinity-norm bound (all six faces of a cell
+  // fully covered, both cells of a face gradient at their extreme), so it exceeds this one-face
+  // mode by about 6 h^2 / A_face (8 here); 20x would mean the bound lost its meaning.
+  for (WaterTransport transport : {WaterTransport::FixedCells, WaterTransport::WithSkeleton}) {
+    const Domain d = box(Vec3(2, 1, 1), false);
+    PoreWaterGrid grid(d, 1.0, water(1e6, 0.0));
+    grid.set_transport(transport);
+    grid.set_skeleton_porosity_cap(0.4);  // these cells are nearly empty; treat them as a skeleton
+    PoreWaterCoupling model(std::move(grid));
+    ParticleArrays p;
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) p.add(Vec3(1.0, 0.125 + 0.25 * j, 0.125 + 0.25 * k), 0.12, 2650.0);
+    const double bound = model.added_stiffness(p);
+    step(model, p, d, 1e-3);
+    const std::vector<Vec3> before = p.force;
+    const double delta = 1e-5, dt = 1e-3;
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      p.velocity[q] = Vec3(delta / dt, 0, 0);
+      p.position[q].x() += delta;
+    }
+    step(model, p, d, dt);
+    double restoring = 0.0;
+    for (std::size_t q = 0; q < p.size(); ++q) restoring -= (p.force[q].x() - before[q].x());
+    const double measured = restoring / (p.size() * delta);
+    std::printf("%s: face mode stiffness %.4e N/m, added_stiffness %.4e N/m (ratio %.1f)\n",
+                transport == WaterTransport::FixedCells ? "fixed cells  " : "with skeleton", measured, bound,
+                bound / measured);
+    EXPECT_GT(measured, 0.0);
+    EXPECT_LE(measured, bound);
+    EXPECT_GE(measured, bound / 20.0);
+  }
 }
 
 TEST(SkemptonB, FromPorosityAndModuli) {

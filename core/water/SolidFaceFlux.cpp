@@ -1,0 +1,42 @@
+#include "core/water/SolidFaceFlux.hpp"
+
+#include <algorithm>
+
+namespace liqdem {
+namespace {
+
+// Area of the disc inside {u >= a, v >= b} for 0 <= a, b: the quarter disc less the two strips,
+// 1/2 rho^2 (acos(b/rho) - asin(a/rho)) - 1/2 (a sqrt(rho^2 - a^2) + b sqrt(rho^2 - b^2)) + a b.
+double disc_corner_area(double rho, double a, double b) {
+  if (a * a + b * b >= rho * rho) return 0.0;
+  const double qa = std::sqrt(rho * rho - a * a), qb = std::sqrt(rho * rho - b * b);
+  return 0.5 * rho * rho * (std::atan2(qb, b) - std::atan2(a, qa)) - 0.5 * (a * qa + b * qb) + a * b;
+}
+
+}  // namespace
+
+double disc_quadrant_area(double rho, double a, double b) {
+  if (a >= rho || b >= rho) return 0.0;
+  // A negative offset is the uncut half-plane minus the mirror image; an uncut axis is two halves.
+  if (a < 0.0 && a > -rho) return disc_quadrant_area(rho, -rho, b) - disc_quadrant_area(rho, -a, b);
+  if (b < 0.0 && b > -rho) return disc_quadrant_area(rho, a, -rho) - disc_quadrant_area(rho, a, -b);
+  double factor = 1.0;
+  if (a <= -rho) { a = 0.0; factor *= 2.0; }
+  if (b <= -rho) { b = 0.0; factor *= 2.0; }
+  return factor * disc_corner_area(rho, a, b);
+}
+
+void accumulate_solid_face_flux(const CellGrid& grid, const ParticleArrays& particles, double dt, SolidFaceFlux& flux) {
+  for (auto* v : {&flux.low_area, &flux.low_flux, &flux.high_boundary_area, &flux.high_boundary_flux})
+    v->assign(grid.cell_count(), Vec3::Zero());
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    const Vec3& v = particles.velocity[p];
+    for_each_face_section(grid, particles.position[p] - 0.5 * dt * v, particles.radius[p],
+                          [&](int axis, std::size_t cell, bool high_boundary, double area) {
+                            (high_boundary ? flux.high_boundary_area : flux.low_area)[cell][axis] += area;
+                            (high_boundary ? flux.high_boundary_flux : flux.low_flux)[cell][axis] += area * v[axis];
+                          });
+  }
+}
+
+}  // namespace liqdem
