@@ -9,7 +9,6 @@
 
 namespace liqdem {
 
-
 struct PoreWaterCouplingOptions {
   // The BedVolume form caps the porosity at the grid's skeleton_porosity_cap().
   SeepageForceForm form = SeepageForceForm::BedVolume;

@@ -38,7 +38,8 @@ const Malformed kMalformed[] = {
     {"negative radius", T,
      R"([{"op":"replace","path":"/scene/particles/radius/median","value":-0.001}])",
      "/scene/particles/radius/median", "expected a number > 0 m, got -0.001"},
-    {"zero clip radius", T, R"([{"op":"replace","path":"/scene/particles/radius/clip/0","value":0}])",
+    {"zero clip radius", T,
+     R"([{"op":"replace","path":"/scene/particles/radius/clip/0","value":0}])",
      "/scene/particles/radius/clip/0", "expected a number > 0 m, got 0"},
     {"clip min above max", T,
      R"([{"op":"replace","path":"/scene/particles/radius/clip","value":[0.002,0.001]}])",
@@ -46,9 +47,11 @@ const Malformed kMalformed[] = {
     {"median outside clip", T,
      R"([{"op":"replace","path":"/scene/particles/radius/median","value":0.0016}])",
      "/scene/particles/radius/median", "outside the clip range [0.0007, 0.0015] m"},
-    {"negative log_std", T, R"([{"op":"replace","path":"/scene/particles/radius/log_std","value":-0.1}])",
+    {"negative log_std", T,
+     R"([{"op":"replace","path":"/scene/particles/radius/log_std","value":-0.1}])",
      "/scene/particles/radius/log_std", ">= 0"},
-    {"density as a string", T, R"([{"op":"replace","path":"/scene/particles/density","value":"2650"}])",
+    {"density as a string", T,
+     R"([{"op":"replace","path":"/scene/particles/density","value":"2650"}])",
      "/scene/particles/density", "expected a number > 0 kg/m^3, got string"},
     {"density missing", T, R"([{"op":"remove","path":"/scene/particles/density"}])",
      "/scene/particles/density", "required: grain density"},
@@ -72,7 +75,8 @@ const Malformed kMalformed[] = {
      "/scene/particles/lattice/jitter", "in [0, 0.5)"},
     {"negative friction", T, R"([{"op":"replace","path":"/scene/material/friction","value":-0.1}])",
      "/scene/material/friction", ">= 0, got -0.1"},
-    {"damping ratio of 1", T, R"([{"op":"replace","path":"/scene/material/damping_ratio","value":1}])",
+    {"damping ratio of 1", T,
+     R"([{"op":"replace","path":"/scene/material/damping_ratio","value":1}])",
      "/scene/material/damping_ratio", "in [0, 1)"},
     {"restitution of 0", T,
      R"([{"op":"remove","path":"/scene/material/damping_ratio"},
@@ -80,7 +84,8 @@ const Malformed kMalformed[] = {
      "/scene/material/restitution", "in (0, 1]"},
     {"damping given twice", T, R"([{"op":"add","path":"/scene/material/restitution","value":0.5}])",
      "/scene/material", "either damping_ratio or restitution"},
-    {"Poisson ratio of 0.5", T, R"([{"op":"replace","path":"/scene/material/poisson_ratio","value":0.5}])",
+    {"Poisson ratio of 0.5", T,
+     R"([{"op":"replace","path":"/scene/material/poisson_ratio","value":0.5}])",
      "/scene/material/poisson_ratio", "in (-1, 0.5)"},
     {"wave and direct stiffness", T,
      R"([{"op":"add","path":"/scene/material/normal_stiffness","value":1e5}])", "/scene/material",
@@ -98,9 +103,10 @@ const Malformed kMalformed[] = {
      R"([{"op":"replace","path":"/scene/domain","value":
           {"size":[0.021,0.015,0.04],"cell_size":0.005,"periodic_x":true}}])",
      "/scene/domain/size/0", "not a whole number of cells of cell_size 0.005 m (4.2 cells)"},
-    {"size and cell counts", T, R"([{"op":"add","path":"/scene/domain/size","value":[0.02,0.015,0.04]}])",
+    {"size and cell counts", T,
+     R"([{"op":"add","path":"/scene/domain/size","value":[0.02,0.015,0.04]}])",
      "/scene/domain/cell_counts", "either size or cell_counts"},
-    {"periodic x shorter than two contacts", "packing_small.json",
+    {"periodic x shorter than three cut-offs", "packing_small.json",
      R"([{"op":"replace","path":"/scene/domain/cell_counts/0","value":1},
          {"op":"replace","path":"/scene/particles/lattice/counts/0","value":1},
          {"op":"replace","path":"/stages/0/records/cells","value":[[0,1,0]]}])",
@@ -129,8 +135,9 @@ const Malformed kMalformed[] = {
      "/format_version", "expected an integer in [1, 1]"},
     {"zero permeability", T, R"([{"op":"replace","path":"/scene/water/permeability","value":0}])",
      "/scene/water/permeability", "expected a number > 0 m/s"},
-    {"zero unit weight of water", T, R"([{"op":"add","path":"/scene/water/unit_weight","value":0}])",
-     "/scene/water/unit_weight", "> 0 N/m^3"},
+    {"zero unit weight of water", T,
+     R"([{"op":"add","path":"/scene/water/unit_weight","value":0}])", "/scene/water/unit_weight",
+     "> 0 N/m^3"},
     {"negative stage bulk modulus", T,
      R"([{"op":"replace","path":"/stages/0/water/bulk_modulus","value":-1}])",
      "/stages/0/water/bulk_modulus", "> 0 Pa"},
@@ -181,6 +188,8 @@ const Malformed kMalformed[] = {
     {"settling in a boiling stage", B,
      R"([{"op":"add","path":"/stages/1/end/settling","value":{}}])", "/stages/1/end/settling",
      "ends only packing and hold"},
+    {"settling without gravity", T, R"([{"op":"add","path":"/scene/gravity","value":[0,0,0]}])",
+     "/stages/0/end/settling", "/scene/gravity is zero"},
     {"end in a torsion stage", T, R"([{"op":"add","path":"/stages/1/end","value":{"time":1}}])",
      "/stages/1/end", "unknown key \"end\""},
     {"porosity above 1", T,
@@ -222,15 +231,17 @@ const Malformed kMalformed[] = {
     {"constant volume with water", T,
      R"([{"op":"replace","path":"/stages/1/drainage","value":"constant_volume"}])",
      "/stages/1/drainage", "remove /scene/water"},
-    {"undrained without water", CV, R"([{"op":"replace","path":"/stages/1/drainage","value":"undrained"}])",
-     "/stages/1/drainage", "undrained shear needs pore water"},
+    {"undrained without water", CV,
+     R"([{"op":"replace","path":"/stages/1/drainage","value":"undrained"}])", "/stages/1/drainage",
+     "undrained shear needs pore water"},
     {"undrained with a drained face", T,
      R"([{"op":"replace","path":"/scene/water/drained_faces","value":["top"]}])",
      "/stages/1/drainage", "every face impermeable"},
     {"torsion series in packing", T,
      R"([{"op":"add","path":"/stages/0/records/series/-","value":"shear_stress"}])",
      "/stages/0/records/series/3", "recorded only in torsion_shear stages"},
-    {"unknown series", T, R"([{"op":"replace","path":"/stages/0/records/series/0","value":"energy"}])",
+    {"unknown series", T,
+     R"([{"op":"replace","path":"/stages/0/records/series/0","value":"energy"}])",
      "/stages/0/records/series/0", "expected one of \"kinetic_energy\""},
     {"cells without cell series", T, R"([{"op":"remove","path":"/stages/0/records/cell_series"}])",
      "/stages/0/records/cells", "no cell_series"},
@@ -241,8 +252,9 @@ const Malformed kMalformed[] = {
     {"pore pressure in a dry case", CV,
      R"([{"op":"add","path":"/stages/0/records/cell_series","value":["excess_pore_pressure"]}])",
      "/stages/0/records/cell_series/0", "needs pore water"},
-    {"stage water in a dry case", CV, R"([{"op":"add","path":"/stages/0/water","value":{"permeability":1}}])",
-     "/stages/0/water", "the scene has no water"},
+    {"stage water in a dry case", CV,
+     R"([{"op":"add","path":"/stages/0/water","value":{"permeability":1}}])", "/stages/0/water",
+     "the scene has no water"},
     {"water without a cell grid", CV,
      R"([{"op":"remove","path":"/stages/1"},
          {"op":"add","path":"/scene/water","value":{"permeability":1e-3}}])",
@@ -256,8 +268,9 @@ const Malformed kMalformed[] = {
     {"snapshot times and interval", B,
      R"([{"op":"add","path":"/stages/1/records/snapshots/interval","value":0.05}])",
      "/stages/1/records/snapshots", "exactly one of times"},
-    {"lattice with start_from", T, R"([{"op":"add","path":"/start_from","value":{"result":"a.h5"}}])",
-     "/scene/particles/lattice", "not allowed with /start_from", 3},
+    {"lattice with start_from", T,
+     R"([{"op":"add","path":"/start_from","value":{"result":"a.h5"}}])", "/scene/particles/lattice",
+     "not allowed with /start_from", 3},
     {"start_from result and job", S,
      R"([{"op":"replace","path":"/start_from","value":{"result":"a.h5","job":"7"}}])",
      "/start_from", "exactly one of result"},
@@ -295,9 +308,7 @@ std::string label(const ::testing::TestParamInfo<Malformed>& info) {
 
 INSTANTIATE_TEST_SUITE_P(Table, MalformedCase, ::testing::ValuesIn(kMalformed), label);
 
-TEST(CaseErrors, TableHasAtLeastThirtyCases) {
-  EXPECT_GE(std::size(kMalformed), 30u);
-}
+TEST(CaseErrors, TableHasAtLeastThirtyCases) { EXPECT_GE(std::size(kMalformed), 30u); }
 
 TEST(CaseErrors, ParticleLimitIsInclusive) {
   const json c = test::read_json(test::source_dir() / "tests/scene/data" / T);
@@ -336,15 +347,53 @@ TEST(CaseErrors, EveryErrorIsReportedAtOnce) {
     FAIL() << "parse_case accepted a case with six errors";
   } catch (const CaseInvalid& e) {
     EXPECT_EQ(e.errors().size(), 6u) << e.what();
-    for (const char* path : {"/scene/particles/density", "/scene/material/friction",
-                             "/scene/water/update", "/stages/0/end/time",
-                             "/stages/1/control/cycles", "/bogus"}) {
+    for (const char* path :
+         {"/scene/particles/density", "/scene/material/friction", "/scene/water/update",
+          "/stages/0/end/time", "/stages/1/control/cycles", "/bogus"}) {
       EXPECT_NE(std::string(e.what()).find(std::string(path) + ": "), std::string::npos) << path;
     }
     // CaseInvalid is what run_case throws for an invalid case: a std::invalid_argument.
     const std::invalid_argument& base = e;
     EXPECT_NE(std::string(base.what()).find("invalid case (6 errors)"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace liqdem
+
+namespace liqdem {
+namespace {
+
+std::vector<CaseError> text_errors(std::string_view text) {
+  try {
+    read_case_text(text);
+  } catch (const CaseInvalid& e) {
+    return e.errors();
+  }
+  return {};
+}
+
+TEST(CaseText, RepeatedKeysAreErrorsWithTheirPointer) {
+  const auto errors = text_errors(R"({"stages": [{"type": "hold"}, {"name": "a", "name": "b"}],
+                                      "scene": {"x": 1, "x": 2}})");
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0].path, "/stages/1/name");
+  EXPECT_NE(errors[0].message.find("appears twice"), std::string::npos);
+  EXPECT_EQ(errors[1].path, "/scene/x");
+}
+
+TEST(CaseText, SyntaxErrorGivesLineAndColumn) {
+  const auto errors = text_errors("{\n  \"scene\": {,}\n}");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].path, "");
+  EXPECT_NE(errors[0].message.find("not valid JSON: parse error at line 2, column 13"),
+            std::string::npos)
+      << errors[0].message;
+}
+
+TEST(CaseText, ValidTextParsesUnchanged) {
+  const std::string text = R"({"a": [1, {"b": [2, 3]}, {"b": 4}], "c": {"b": 5}})";
+  EXPECT_EQ(read_case_text(text), nlohmann::json::parse(text));
 }
 
 }  // namespace
