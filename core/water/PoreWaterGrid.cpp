@@ -71,6 +71,11 @@ void PoreWaterGrid::set_parameters(const WaterParameters& parameters) {
   if (solver_) solver_->factorised = false;
 }
 
+void PoreWaterGrid::set_skeleton_porosity_cap(double porosity) {
+  require(porosity > 0.0 && porosity < 1.0, "skeleton_porosity_cap", porosity, "in (0, 1)");
+  porosity_cap_ = porosity;
+}
+
 void PoreWaterGrid::set_max_explicit_substeps(int n) {
   require(n >= 1, "max_explicit_substeps", n, "at least 1");
   max_explicit_substeps_ = n;
@@ -141,14 +146,14 @@ bool PoreWaterGrid::has_neighbour(std::size_t cell, int axis, int side, std::siz
 
 void PoreWaterGrid::rebuild_topology() {
   faces_.clear();
-  drained_cells_.clear();
+  drained_faces_.clear();
   for (std::size_t a = 0; a < grid_.cell_count(); ++a) {
     const auto c = grid_.ijk(a);
     for (int d = 0; d < 3; ++d) {
       std::size_t b;
-      if (has_neighbour(a, d, +1, b)) faces_.push_back({a, b});
-      if (c[d] == 0 && drained_[2 * d]) drained_cells_.push_back(a);
-      if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1]) drained_cells_.push_back(a);
+      if (has_neighbour(a, d, +1, b)) faces_.push_back({a, b, d});
+      if (c[d] == 0 && drained_[2 * d]) drained_faces_.push_back({a, d, -1});
+      if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1]) drained_faces_.push_back({a, d, +1});
     }
   }
   solver_.reset();
@@ -178,10 +183,42 @@ void PoreWaterGrid::advance(const ParticleArrays& particles, double dt) {
   require(std::isfinite(dt) && dt > 0.0, "time step", dt, "a finite value > 0 s");
   const std::vector<double> old_pore = pore_;
   compute_pore_volume(particles);
+  compute_carried_water(particles, dt);
   if (update_ == WaterUpdate::Explicit)
     explicit_step(old_pore, dt);
   else
     implicit_step(old_pore, dt);
+}
+
+// Water carried with the grains: across each face, its pore area times the grains' mean
+// normal velocity there, i.e. (A - A_solid) / A_solid times the solid volume flux (exact sections
+// times velocities). The ratio is capped at n / (1 - n) of the skeleton porosity cap, so a lone
+// grain crossing a face does not drag a face's worth of water. Face-based: water moves between
+// cells and none is created; at a drained face it comes from or goes to the reservoir beyond.
+void PoreWaterGrid::compute_carried_water(const ParticleArrays& particles, double dt) {
+  const std::size_t n = grid_.cell_count();
+  carried_.assign(n, 0.0);
+  if (transport_ == WaterTransport::FixedCells) return;
+  accumulate_solid_face_flux(grid_, particles, dt, face_flux_);
+  const double face = grid_.h * grid_.h;
+  const double max_ratio = porosity_cap_ / (1.0 - porosity_cap_);
+  auto carried = [&](double solid_area, double solid_flux) {
+    if (solid_area <= 0.0) return 0.0;
+    return std::min((face - solid_area) / solid_area, max_ratio) * solid_flux * dt;
+  };
+  for (const Face& f : faces_) {
+    const double w = carried(face_flux_.low_area[f.b][f.axis], face_flux_.low_flux[f.b][f.axis]);  // from a to b
+    carried_[f.a] -= w;
+    carried_[f.b] += w;
+    if (prescribed_[f.a] != prescribed_[f.b]) balance_.injected += prescribed_[f.a] ? w : -w;
+  }
+  for (const DrainedFace& f : drained_faces_) {
+    const double outward = f.side > 0 ? carried(face_flux_.high_boundary_area[f.cell][f.axis],
+                                                face_flux_.high_boundary_flux[f.cell][f.axis])
+                                      : -carried(face_flux_.low_area[f.cell][f.axis], face_flux_.low_flux[f.cell][f.axis]);
+    carried_[f.cell] -= outward;
+    if (!prescribed_[f.cell]) balance_.drained += outward;
+  }
 }
 
 double PoreWaterGrid::explicit_stable_time_step() const { return stable_step_for(pore_); }
@@ -195,7 +232,7 @@ double PoreWaterGrid::stable_step_for(const std::vector<double>& pore) const {
     row[f.a] += T * (prescribed_[f.b] ? 1.0 : 2.0);
     row[f.b] += T * (prescribed_[f.a] ? 1.0 : 2.0);
   }
-  for (std::size_t a : drained_cells_) row[a] += 2.0 * T;
+  for (const DrainedFace& f : drained_faces_) row[f.cell] += 2.0 * T;
   double limit = std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < grid_.cell_count(); ++a)
     if (!prescribed_[a] && row[a] > 0.0) limit = std::min(limit, 2.0 * pore[a] / params_.bulk_modulus / row[a]);
@@ -232,16 +269,17 @@ void PoreWaterGrid::explicit_step(const std::vector<double>& old_pore, double dt
       flow_[f.b] += q;
       if (prescribed_[f.a] != prescribed_[f.b]) balance_.injected += prescribed_[f.a] ? q : -q;
     }
-    for (std::size_t a : drained_cells_) {
-      const double q = 2.0 * T * pressure_[a] * tau;
-      flow_[a] -= q;
-      if (!prescribed_[a]) balance_.drained += q;
+    for (const DrainedFace& f : drained_faces_) {
+      const double q = 2.0 * T * pressure_[f.cell] * tau;
+      flow_[f.cell] -= q;
+      if (!prescribed_[f.cell]) balance_.drained += q;
     }
     for (std::size_t a = 0; a < n; ++a) {
       if (prescribed_[a]) continue;
       const double source = inflow_[a] * tau;
       const double dpv = (pore_[a] - old_pore[a]) / substeps;
-      const double dp = Ew / old_pore[a] * (flow_[a] + source - dpv);  // eq. (1) plus the net inflow
+      // eq. (1) plus the net inflow
+      const double dp = Ew / old_pore[a] * (flow_[a] + source + carried_[a] / substeps - dpv);
       pressure_[a] += dp;
       balance_.injected += source;
       balance_.stored += old_pore[a] * dp / Ew + dpv;
@@ -270,7 +308,7 @@ void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt
   const bool same = s.factorised && s.factor_dt == dt && s.factor_conductance == T && s.factor_storage == storage;
   if (!same) {
     std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(static_cast<std::size_t>(rows) + 4 * faces_.size() + drained_cells_.size());
+    entries.reserve(static_cast<std::size_t>(rows) + 4 * faces_.size() + drained_faces_.size());
     for (std::ptrdiff_t r = 0; r < rows; ++r) entries.emplace_back(r, r, storage[r]);
     for (const Face& f : faces_) {
       const std::ptrdiff_t ra = s.unknown[f.a], rb = s.unknown[f.b];
@@ -281,8 +319,8 @@ void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt
         entries.emplace_back(rb, ra, -dt * T);
       }
     }
-    for (std::size_t a : drained_cells_)
-      if (s.unknown[a] >= 0) entries.emplace_back(s.unknown[a], s.unknown[a], 2.0 * dt * T);
+    for (const DrainedFace& f : drained_faces_)
+      if (s.unknown[f.cell] >= 0) entries.emplace_back(s.unknown[f.cell], s.unknown[f.cell], 2.0 * dt * T);
     s.matrix.resize(rows, rows);
     s.matrix.setFromTriplets(entries.begin(), entries.end());
     if (!s.pattern_analysed) {
@@ -301,7 +339,7 @@ void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt
   s.rhs.resize(rows);
   for (std::ptrdiff_t r = 0; r < rows; ++r) {
     const std::size_t a = s.cell_of_row[r];
-    s.rhs[r] = s.factor_storage[r] * pressure_[a] + (old_pore[a] - pore_[a]) + dt * inflow_[a];
+    s.rhs[r] = s.factor_storage[r] * pressure_[a] + (old_pore[a] - pore_[a]) + dt * inflow_[a] + carried_[a];
   }
   for (const Face& f : faces_) {
     const std::ptrdiff_t ra = s.unknown[f.a], rb = s.unknown[f.b];
@@ -322,28 +360,27 @@ void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt
       const double q = dt * T * (pressure_[f.a] - pressure_[f.b]);
       balance_.injected += prescribed_[f.a] ? q : -q;
     }
-  for (std::size_t a : drained_cells_)
-    if (!prescribed_[a]) balance_.drained += 2.0 * dt * T * pressure_[a];
+  for (const DrainedFace& f : drained_faces_)
+    if (!prescribed_[f.cell]) balance_.drained += 2.0 * dt * T * pressure_[f.cell];
 }
 
-void PoreWaterGrid::cell_pressure_gradients(std::vector<Vec3>& gradient) const {
+void PoreWaterGrid::face_pressure_gradients(std::vector<Vec3>& low, std::vector<Vec3>& high) const {
   const std::size_t n = grid_.cell_count();
-  gradient.assign(n, Vec3::Zero());
+  low.assign(n, Vec3::Zero());
+  high.assign(n, Vec3::Zero());
   const double h = grid_.h;
-  for (std::size_t a = 0; a < n; ++a) {
+  for (std::size_t a = 0; a < n; ++a)
     for (int d = 0; d < 3; ++d) {
-      double sum = 0.0;
-      for (int side : {-1, +1}) {
-        std::size_t b;
-        if (has_neighbour(a, d, side, b)) {
-          sum += side * (pressure_[b] - pressure_[a]) / h;
-        } else {
-          if (drained_[2 * d + (side > 0)]) sum += side * (0.0 - pressure_[a]) / (0.5 * h);
-        }
-      }
-      gradient[a][d] = 0.5 * sum;
+      std::size_t b;
+      if (has_neighbour(a, d, -1, b))
+        low[a][d] = (pressure_[a] - pressure_[b]) / h;
+      else if (drained_[2 * d])
+        low[a][d] = pressure_[a] / (0.5 * h);
+      if (has_neighbour(a, d, +1, b))
+        high[a][d] = (pressure_[b] - pressure_[a]) / h;
+      else if (drained_[2 * d + 1])
+        high[a][d] = -pressure_[a] / (0.5 * h);
     }
-  }
 }
 
 }  // namespace liqdem

@@ -77,7 +77,8 @@ TEST(PoreWaterCoupling, UpwardSeepageForceAndTheCriticalGradient) {
     PoreWaterGrid grid(d, h, water(1e7, 1e-3));
     grid.set_drained(DomainFace::ZHigh);
     grid.set_prescribed_pressure(0, 100.0);
-    PoreWaterCoupling model(std::move(grid), {form, 0.9});  // the lattice is looser (n = 0.64) than the default cap
+    grid.set_skeleton_porosity_cap(0.9);  // the lattice is looser (n = 0.64) than the default cap
+    PoreWaterCoupling model(std::move(grid), {form});
     ParticleArrays p = lattice_bed(h, N, 0.0022, rho_s);
     step(model, p, d, 1e4);  // first call: reference pore volumes
     step(model, p, d, 1e4);  // each backward-Euler step cuts the distance to steady state by
@@ -117,7 +118,8 @@ TEST(PoreWaterCoupling, ForceIsContinuousAsAParticleCrossesCells) {
   for (std::size_t c = 0; c < grid.cells().cell_count(); ++c) grid.set_prescribed_pressure(c, u(rng));
   ParticleArrays background;  // makes the porosity (and the BedVolume factor) vary by cell
   for (int i = 0; i < 60; ++i) background.add(Vec3(0.3 * (u(rng) + 100) / 200, 0.3 * (u(rng) + 100) / 200, 0.3 * (u(rng) + 100) / 200), 0.02, 2650.0);
-  PoreWaterCoupling model(std::move(grid), {SeepageForceForm::BedVolume, 0.9});
+  grid.set_skeleton_porosity_cap(0.9);
+  PoreWaterCoupling model(std::move(grid), {SeepageForceForm::BedVolume});
   auto max_jump = [&](double ds) {
     double jump = 0.0;
     Vec3 prev = Vec3::Zero();
@@ -138,25 +140,37 @@ TEST(PoreWaterCoupling, ForceIsContinuousAsAParticleCrossesCells) {
 TEST(PoreWaterCoupling, AddedStiffnessBoundsTheUndrainedFaceMode) {
   // All particles straddling the face between two closed cells move together by delta (k = 0:
   // undrained): one cell is compressed, the other expanded; the restoring force per particle is
-  // k delta. added_stiffness must bound it, and not by more than the 2 h^2 / A_face it assumes.
-  const Domain d = box(Vec3(2, 1, 1), false);
-  PoreWaterCoupling model(PoreWaterGrid(d, 1.0, water(1e6, 0.0)));
-  ParticleArrays p;
-  for (int j = 0; j < 4; ++j)
-    for (int k = 0; k < 4; ++k) p.add(Vec3(1.0, 0.125 + 0.25 * j, 0.125 + 0.25 * k), 0.12, 2650.0);
-  const double bound = model.added_stiffness(p);
-  step(model, p, d, 1e-3);
-  std::vector<Vec3> before = p.force;
-  const double delta = 1e-5;
-  for (auto& x : p.position) x.x() += delta;
-  step(model, p, d, 1e-3);
-  double restoring = 0.0;
-  for (std::size_t q = 0; q < p.size(); ++q) restoring -= (p.force[q].x() - before[q].x());
-  const double measured = restoring / (p.size() * delta);
-  std::printf("face mode stiffness %.4e N/m, added_stiffness %.4e N/m\n", measured, bound);
-  EXPECT_GT(measured, 0.0);
-  EXPECT_LE(measured, bound);
-  EXPECT_GE(measured, bound / 4.0);
+  // k delta. added_stiffness must bound it. It is an infinity-norm bound (all six faces of a cell
+  // fully covered, both cells of a face gradient at their extreme), so it exceeds this one-face
+  // mode by about 6 h^2 / A_face (8 here); 20x would mean the bound lost its meaning.
+  for (WaterTransport transport : {WaterTransport::FixedCells, WaterTransport::WithSkeleton}) {
+    const Domain d = box(Vec3(2, 1, 1), false);
+    PoreWaterGrid grid(d, 1.0, water(1e6, 0.0));
+    grid.set_transport(transport);
+    grid.set_skeleton_porosity_cap(0.4);  // these cells are nearly empty; treat them as a skeleton
+    PoreWaterCoupling model(std::move(grid));
+    ParticleArrays p;
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) p.add(Vec3(1.0, 0.125 + 0.25 * j, 0.125 + 0.25 * k), 0.12, 2650.0);
+    const double bound = model.added_stiffness(p);
+    step(model, p, d, 1e-3);
+    const std::vector<Vec3> before = p.force;
+    const double delta = 1e-5, dt = 1e-3;
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      p.velocity[q] = Vec3(delta / dt, 0, 0);
+      p.position[q].x() += delta;
+    }
+    step(model, p, d, dt);
+    double restoring = 0.0;
+    for (std::size_t q = 0; q < p.size(); ++q) restoring -= (p.force[q].x() - before[q].x());
+    const double measured = restoring / (p.size() * delta);
+    std::printf("%s: face mode stiffness %.4e N/m, added_stiffness %.4e N/m (ratio %.1f)\n",
+                transport == WaterTransport::FixedCells ? "fixed cells  " : "with skeleton", measured, bound,
+                bound / measured);
+    EXPECT_GT(measured, 0.0);
+    EXPECT_LE(measured, bound);
+    EXPECT_GE(measured, bound / 20.0);
+  }
 }
 
 TEST(SkemptonB, FromPorosityAndModuli) {
