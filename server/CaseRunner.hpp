@@ -1,0 +1,31 @@
+#pragma once
+// What the service needs from the core: check a case and run it. The daemon and the CLI take
+// this interface so they can be built and tested before the core's run_case exists;
+// CoreCaseRunner is the production implementation. Both calls may come from several threads
+// at once.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/scene/CaseRun.hpp"
+
+namespace liqdem::service {
+
+class CaseRunner {
+ public:
+  virtual ~CaseRunner() = default;
+  // Every problem of the case; empty means it can run.
+  virtual std::vector<CaseError> validate(const nlohmann::json& case_json) = 0;
+  // Throws RunCancelled when options.cancel is set, std::exception on failure.
+  virtual RunSummary run(const nlohmann::json& case_json, const RunOptions& options) = 0;
+};
+
+// Reads one quick-look time series of a result file as JSON. Throws std::invalid_argument for
+// a name the file does not hold (the message lists the names it does hold).
+using SeriesReader = std::function<nlohmann::json(const std::filesystem::path& result_file,
+                                                  const std::string& name)>;
+
+}  // namespace liqdem::service

@@ -1,0 +1,74 @@
+#include "server/Daemon.hpp"
+
+#include <chrono>
+
+#include "server/EventLog.hpp"
+
+namespace liqdem::service {
+
+namespace {
+
+DaemonConfig checked(const DaemonConfig& config) {
+  check_daemon_config(config);
+  return config;
+}
+
+std::filesystem::path created_folder(const std::filesystem::path& folder) {
+  std::filesystem::create_directories(folder);
+  return folder;
+}
+
+std::filesystem::path lock_beside(const std::filesystem::path& file) {
+  auto lock = file;
+  lock += ".lock";
+  return lock;
+}
+
+}  // namespace
+
+Daemon::Daemon(const DaemonConfig& config, CaseRunner& runner, SeriesReader series_reader)
+    : config_(checked(config)),
+      data_dir_(created_folder(config_.data_dir)),
+      data_lock_(data_dir_ / "liqdemd.lock", "data folder " + data_dir_.string()),
+      db_lock_(lock_beside(database_file(config_)),
+               "job database " + database_file(config_).string()),
+      queue_(database_file(config_)),
+      results_(data_dir_),
+      workers_(queue_, runner, results_, {config_.workers, threads_per_job(config_)}),
+      api_(queue_, workers_, results_, runner, std::move(series_reader),
+           {config_.max_body_bytes, config_.token}) {
+  const auto recovered = queue_.recover_interrupted(config_.max_attempts);
+  if (recovered.requeued + recovered.cancelled + recovered.failed > 0) {
+    log_event("recovered jobs left running: " + std::to_string(recovered.requeued) +
+              " queued again, " + std::to_string(recovered.cancelled) + " cancelled, " +
+              std::to_string(recovered.failed) + " failed after too many attempts");
+  }
+  port_ = api_.bind(config_.listen, config_.port);
+  workers_.start();
+  http_thread_ = std::thread([this] { api_.serve(); });
+  // Until listen_after_bind has started, stop() could be lost; the constructor returns only
+  // once requests are being served.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!api_.is_running()) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      stop();
+      throw std::runtime_error("the HTTP server did not start within 5 s");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  log_event("listening on " + config_.listen + ":" + std::to_string(port_) + " with " +
+            std::to_string(config_.workers) + " workers");
+}
+
+Daemon::~Daemon() { stop(); }
+
+void Daemon::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  api_.stop();
+  http_thread_.join();
+  workers_.stop_and_requeue();
+  log_event("stopped");
+}
+
+}  // namespace liqdem::service

@@ -1,0 +1,45 @@
+#pragma once
+// liqdemd put together: the locked data folder, the queue (with jobs a stopped daemon left
+// running put back), the workers and the HTTP API serving on its own thread.
+#include <memory>
+#include <thread>
+
+#include "server/CaseRunner.hpp"
+#include "server/DaemonConfig.hpp"
+#include "server/ExclusiveFileLock.hpp"
+#include "server/ResultFolder.hpp"
+#include "server/http/ApiServer.hpp"
+#include "server/queue/JobQueue.hpp"
+#include "server/workers/WorkerPool.hpp"
+
+namespace liqdem::service {
+
+class Daemon {
+ public:
+  // Serving once the constructor returns. Throws if the data folder is in use, the database
+  // cannot be opened or the address cannot be bound.
+  Daemon(const DaemonConfig& config, CaseRunner& runner, SeriesReader series_reader = {});
+  ~Daemon();
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  int port() const { return port_; }
+  const ApiServer& api() const { return api_; }
+  // Stops accepting requests, interrupts running jobs and queues them again. Idempotent.
+  void stop();
+
+ private:
+  DaemonConfig config_;
+  std::filesystem::path data_dir_;  // created before the locks
+  ExclusiveFileLock data_lock_;
+  ExclusiveFileLock db_lock_;
+  JobQueue queue_;
+  ResultFolder results_;
+  WorkerPool workers_;
+  ApiServer api_;
+  int port_ = 0;
+  std::thread http_thread_;
+  bool stopped_ = false;
+};
+
+}  // namespace liqdem::service

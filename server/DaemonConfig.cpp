@@ -1,0 +1,129 @@
+#include "server/DaemonConfig.hpp"
+
+#include <arpa/inet.h>
+
+#include <algorithm>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+namespace liqdem::service {
+
+namespace {
+
+template <class T>
+void assign_from_json(T& target, const nlohmann::json& value, const std::string& where) {
+  try {
+    if constexpr (std::is_same_v<T, std::filesystem::path>) {
+      target = value.get<std::string>();
+    } else {
+      target = value.get<T>();
+    }
+  } catch (const nlohmann::json::exception&) {
+    throw std::invalid_argument(where + ": expected " +
+                                (std::is_arithmetic_v<T> ? "a number" : "a string") + ", got " +
+                                value.dump());
+  }
+}
+
+}  // namespace
+
+template <class T>
+CLI::Option* DaemonCommandLine::add_setting(const std::string& name, T& target,
+                                            const std::string& help) {
+  assigners_[name] = [&target](const nlohmann::json& value, const std::string& where) {
+    assign_from_json(target, value, where);
+  };
+  return app_.add_option("--" + name, target, help);
+}
+
+DaemonCommandLine::DaemonCommandLine(CLI::App& app) : app_(app) {
+  add_setting("listen", config_.listen,
+              "address to listen on; beyond loopback a --token is required")
+      ->capture_default_str();
+  add_setting("port", config_.port, "TCP port (0 picks a free one)")->capture_default_str();
+  add_setting("data", config_.data_dir, "folder for result files")->capture_default_str();
+  add_setting("db", config_.db_file, "SQLite job database (default DATA/jobs.sqlite)");
+  add_setting("workers", config_.workers, "jobs run at once")->capture_default_str();
+  add_setting("threads-per-job", config_.threads_per_job,
+              "threads of each run (0: hardware threads / workers)")
+      ->capture_default_str();
+  add_setting("max-body-bytes", config_.max_body_bytes, "largest accepted request body")
+      ->capture_default_str();
+  add_setting("max-particles", config_.max_particles, "largest case accepted")
+      ->capture_default_str();
+  add_setting("max-attempts", config_.max_attempts,
+              "claims after which a job interrupted by crashes is failed, not rerun")
+      ->capture_default_str();
+  add_setting("token", config_.token, "bearer token every request must carry")
+      ->envname("LIQDEMD_TOKEN");
+  app.add_option("--config", config_file_, "JSON file with any of the settings above")
+      ->check(CLI::ExistingFile);
+}
+
+void DaemonCommandLine::apply_config_file() {
+  std::ifstream in(config_file_);
+  nlohmann::json settings;
+  try {
+    settings = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw std::invalid_argument("config " + config_file_.string() + ": not JSON: " + error.what());
+  }
+  if (!settings.is_object()) {
+    throw std::invalid_argument("config " + config_file_.string() + ": expected a JSON object");
+  }
+  for (const auto& [key, value] : settings.items()) {
+    const auto where = "config " + config_file_.string() + ": " + key;
+    const auto assigner = assigners_.find(key);
+    if (assigner == assigners_.end()) throw std::invalid_argument(where + ": unknown setting");
+    if (app_.get_option("--" + key)->count() > 0) continue;  // the command line wins
+    assigner->second(value, where);
+  }
+}
+
+DaemonConfig DaemonCommandLine::finish() {
+  if (!config_file_.empty()) apply_config_file();
+  check_daemon_config(config_);
+  return config_;
+}
+
+bool is_loopback_address(const std::string& address) {
+  if (address == "localhost" || address == "::1") return true;
+  in_addr ipv4{};
+  return inet_pton(AF_INET, address.c_str(), &ipv4) == 1 && (ntohl(ipv4.s_addr) >> 24) == 127;
+}
+
+void check_daemon_config(const DaemonConfig& config) {
+  const auto require = [](bool ok, const std::string& message) {
+    if (!ok) throw std::invalid_argument(message);
+  };
+  require(config.port >= 0 && config.port <= 65535,
+          "port must be 0..65535, got " + std::to_string(config.port));
+  require(config.workers >= 1 && config.workers <= 256,
+          "workers must be 1..256, got " + std::to_string(config.workers));
+  require(config.threads_per_job >= 0,
+          "threads-per-job must be >= 0, got " + std::to_string(config.threads_per_job));
+  require(config.max_body_bytes >= 1024,
+          "max-body-bytes must be >= 1024, got " + std::to_string(config.max_body_bytes));
+  require(config.max_particles >= 1, "max-particles must be >= 1");
+  require(config.max_attempts >= 1,
+          "max-attempts must be >= 1, got " + std::to_string(config.max_attempts));
+  require(!config.data_dir.empty(), "data must name a folder");
+  require(is_loopback_address(config.listen) || !config.token.empty(),
+          "listening on " + config.listen +
+              " reaches beyond loopback, so a --token (or LIQDEMD_TOKEN) is required");
+}
+
+std::filesystem::path database_file(const DaemonConfig& config) {
+  return config.db_file.empty() ? config.data_dir / "jobs.sqlite" : config.db_file;
+}
+
+int threads_per_job(const DaemonConfig& config) {
+  if (config.threads_per_job > 0) return config.threads_per_job;
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, hardware / config.workers);
+}
+
+}  // namespace liqdem::service

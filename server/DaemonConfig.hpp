@@ -1,0 +1,54 @@
+#pragma once
+// liqdemd's settings: command-line flags, each also settable from a JSON file (--config FILE)
+// under the flag's name without the dashes; a flag given on the command line wins.
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+namespace liqdem::service {
+
+struct DaemonConfig {
+  std::string listen = "127.0.0.1";
+  int port = 7431;
+  std::filesystem::path data_dir = "liqdem-data";
+  std::filesystem::path db_file;  // empty: <data_dir>/jobs.sqlite
+  int workers = 1;
+  int threads_per_job = 0;        // 0: hardware threads / workers
+  std::size_t max_body_bytes = 16u << 20;
+  std::size_t max_particles = 200000;
+  int max_attempts = 3;           // claims before a job interrupted by crashes is failed
+  std::string token;
+};
+
+// Registers the flags on app; after app.parse(), call finish() to apply --config and check.
+class DaemonCommandLine {
+ public:
+  explicit DaemonCommandLine(CLI::App& app);
+  DaemonCommandLine(const DaemonCommandLine&) = delete;  // the flags point into this object
+  DaemonCommandLine& operator=(const DaemonCommandLine&) = delete;
+  // Throws std::invalid_argument naming the setting (and the file) that is wrong.
+  DaemonConfig finish();
+
+ private:
+  template <class T>
+  CLI::Option* add_setting(const std::string& name, T& target, const std::string& help);
+  void apply_config_file();
+  CLI::App& app_;
+  std::map<std::string, std::function<void(const nlohmann::json&, const std::string&)>>
+      assigners_;
+  DaemonConfig config_;
+  std::filesystem::path config_file_;
+};
+
+bool is_loopback_address(const std::string& address);
+// Throws std::invalid_argument naming the setting, what it must be and what it was.
+void check_daemon_config(const DaemonConfig& config);
+std::filesystem::path database_file(const DaemonConfig& config);
+int threads_per_job(const DaemonConfig& config);
+
+}  // namespace liqdem::service

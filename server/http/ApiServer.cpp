@@ -1,0 +1,315 @@
+#include "server/http/ApiServer.hpp"
+
+#include <charconv>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <regex>
+
+#include "server/http/BearerToken.hpp"
+#include "server/http/JobJson.hpp"
+#include "server/http/JsonResponses.hpp"
+#include "server/http/OpenApiDocument.hpp"
+#include "server/http/StartFromJob.hpp"
+
+namespace liqdem::service {
+
+namespace {
+
+constexpr int kDefaultListLimit = 50;
+constexpr int kMaxListLimit = 1000;
+// Result files are streamed in pieces of this size, so a large HDF5 never sits in memory.
+constexpr std::size_t kDownloadChunkBytes = 1u << 20;
+
+std::optional<std::int64_t> parse_integer(const std::string& text) {
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+// The {id} of a route; a number too large for an id names no job.
+std::optional<JobId> path_job_id(const httplib::Request& request) {
+  return parse_integer(request.matches[1]);
+}
+
+std::string path_pattern(const std::string& openapi_path) {
+  return std::regex_replace(openapi_path, std::regex(R"(\{id\})"), R"((\d+))");
+}
+
+// Reads an optional integer query parameter in [low, high]; sends 400 and returns nullopt if
+// it is malformed or out of range.
+std::optional<int> integer_parameter(const httplib::Request& request, httplib::Response& response,
+                                     const std::string& name, int fallback, int low, int high) {
+  if (!request.has_param(name.c_str())) return fallback;
+  const auto text = request.get_param_value(name.c_str());
+  const auto value = parse_integer(text);
+  if (!value || *value < low || *value > high) {
+    send_error(response, 400,
+               "query parameter " + name + "=" + text + " must be an integer from " +
+                   std::to_string(low) + " to " + std::to_string(high));
+    return std::nullopt;
+  }
+  return static_cast<int>(*value);
+}
+
+}  // namespace
+
+ApiServer::ApiServer(JobQueue& queue, WorkerPool& workers, const ResultFolder& results,
+                     CaseRunner& runner, SeriesReader series_reader, ApiSettings settings)
+    : queue_(queue),
+      workers_(workers),
+      results_(results),
+      runner_(runner),
+      series_reader_(std::move(series_reader)),
+      settings_(std::move(settings)) {
+  install_guards();
+  install_routes();
+}
+
+void ApiServer::add_route(const std::string& method, const std::string& path, Handler handler) {
+  routes_.push_back({method, path});
+  const auto pattern = path_pattern(path);
+  if (method == "GET") {
+    server_.Get(pattern, std::move(handler));
+  } else if (method == "POST") {
+    server_.Post(pattern, std::move(handler));
+  } else {
+    throw std::logic_error("ApiServer: no registration for method " + method);
+  }
+}
+
+void ApiServer::install_routes() {
+  const auto bound = [this](void (ApiServer::*member)(const httplib::Request&, httplib::Response&)) {
+    return [this, member](const httplib::Request& request, httplib::Response& response) {
+      (this->*member)(request, response);
+    };
+  };
+  add_route("POST", "/v1/jobs", bound(&ApiServer::submit));
+  add_route("GET", "/v1/jobs", bound(&ApiServer::list));
+  add_route("GET", "/v1/jobs/{id}", bound(&ApiServer::status));
+  add_route("GET", "/v1/jobs/{id}/result", bound(&ApiServer::result));
+  add_route("GET", "/v1/jobs/{id}/series", bound(&ApiServer::series));
+  add_route("POST", "/v1/jobs/{id}/cancel", bound(&ApiServer::cancel));
+  add_route("GET", "/v1/health", bound(&ApiServer::health));
+  add_route("GET", "/v1/openapi.json", bound(&ApiServer::openapi));
+}
+
+void ApiServer::install_guards() {
+  server_.set_payload_max_length(settings_.max_body_bytes);
+  // Keep-alive connections hold a server thread; a short idle timeout lets shutdown finish fast.
+  server_.set_keep_alive_timeout(2);
+  server_.set_pre_routing_handler([this](const httplib::Request& request,
+                                         httplib::Response& response) {
+    // Refuse an announced oversize body before reading it; the connection is then closed
+    // because the unread body is still in it.
+    if (request.has_header("Content-Length")) {
+      const auto length = parse_integer(request.get_header_value("Content-Length"));
+      if (!length || static_cast<std::uint64_t>(*length) > settings_.max_body_bytes) {
+        send_error(response, 413,
+                   "request body exceeds the limit of " +
+                       std::to_string(settings_.max_body_bytes) + " bytes (--max-body-bytes)");
+        response.set_header("Connection", "close");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    if (!settings_.token.empty() && request.path != "/v1/health" &&
+        !bearer_token_matches(request.get_header_value("Authorization"), settings_.token)) {
+      send_error(response, 401, "this daemon needs \"Authorization: Bearer <token>\"");
+      response.set_header("WWW-Authenticate", "Bearer");
+      response.set_header("Connection", "close");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  server_.set_error_handler(httplib::Server::HandlerWithResponse(
+      [this](const httplib::Request& request, httplib::Response& response) {
+    if (!response.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    if (response.status == 404) {
+      send_error(response, 404, "no route " + request.method + " " + request.path);
+    } else if (response.status == 413) {
+      send_error(response, 413,
+                 "request body exceeds the limit of " + std::to_string(settings_.max_body_bytes) +
+                     " bytes (--max-body-bytes)");
+    } else {
+      send_error(response, response.status, "HTTP status " + std::to_string(response.status));
+    }
+    return httplib::Server::HandlerResponse::Handled;
+  }));
+  server_.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& response, std::exception_ptr thrown) {
+        try {
+          std::rethrow_exception(thrown);
+        } catch (const std::exception& error) {
+          send_error(response, 500, std::string("internal error: ") + error.what());
+        } catch (...) {
+          send_error(response, 500, "internal error");
+        }
+      });
+}
+
+int ApiServer::bind(const std::string& host, int port) {
+  const int bound = port == 0 ? server_.bind_to_any_port(host)
+                              : (server_.bind_to_port(host, port) ? port : -1);
+  if (bound < 0) {
+    throw std::runtime_error("cannot listen on " + host + ":" + std::to_string(port) +
+                             " (address in use or not local?)");
+  }
+  return bound;
+}
+
+void ApiServer::serve() { server_.listen_after_bind(); }
+
+void ApiServer::stop() { server_.stop(); }
+
+void ApiServer::submit(const httplib::Request& request, httplib::Response& response) {
+  nlohmann::json case_json;
+  try {
+    case_json = nlohmann::json::parse(request.body);
+  } catch (const nlohmann::json::parse_error& error) {
+    send_case_errors(response, {{"", std::string("the body is not JSON: ") + error.what()}});
+    return;
+  }
+  if (!case_json.is_object()) {
+    send_case_errors(response, {{"", "a case is a JSON object"}});
+    return;
+  }
+  auto start_from = read_start_from_job(case_json, queue_);
+  auto errors = std::move(start_from.errors);
+  for (auto& error : runner_.validate(case_json)) errors.push_back(std::move(error));
+  if (!errors.empty()) {
+    send_case_errors(response, errors);
+    return;
+  }
+  const JobId id = queue_.submit(case_json, start_from.job);
+  workers_.wake();
+  response.set_header("Location", job_url(id));
+  send_json(response, 201, {{"id", id}, {"url", job_url(id)}});
+}
+
+void ApiServer::list(const httplib::Request& request, httplib::Response& response) {
+  std::optional<JobState> state;
+  if (request.has_param("state")) {
+    try {
+      state = parse_job_state(request.get_param_value("state"));
+    } catch (const std::invalid_argument& error) {
+      send_error(response, 400, std::string("query parameter state: ") + error.what());
+      return;
+    }
+  }
+  const auto limit = integer_parameter(request, response, "limit", kDefaultListLimit, 1,
+                                       kMaxListLimit);
+  if (!limit) return;
+  const auto offset = integer_parameter(request, response, "offset", 0, 0,
+                                        std::numeric_limits<int>::max());
+  if (!offset) return;
+  auto jobs = nlohmann::json::array();
+  for (const auto& job : queue_.list(state, *limit, *offset)) jobs.push_back(job_json(job));
+  send_json(response, 200,
+            {{"jobs", jobs}, {"total", queue_.count(state)}, {"limit", *limit}, {"offset", *offset}});
+}
+
+std::optional<JobRecord> ApiServer::find_job(const httplib::Request& request,
+                                             httplib::Response& response) {
+  const auto id = path_job_id(request);
+  auto job = id ? queue_.find(*id) : std::nullopt;
+  if (!job) send_error(response, 404, "no job " + request.matches[1].str());
+  return job;
+}
+
+std::optional<std::filesystem::path> ApiServer::result_file(const JobRecord& job,
+                                                            httplib::Response& response) {
+  if (job.state != JobState::succeeded) {
+    send_error(response, 409,
+               "job " + std::to_string(job.id) + " is " + std::string(to_string(job.state)) +
+                   "; its results exist once it succeeded");
+    return std::nullopt;
+  }
+  try {
+    if (auto file = results_.existing_result(job.id)) return file;
+  } catch (const std::runtime_error& error) {
+    send_error(response, 403, error.what());
+    return std::nullopt;
+  }
+  send_error(response, 500,
+             "job " + std::to_string(job.id) +
+                 " succeeded but its result file is missing from the data folder");
+  return std::nullopt;
+}
+
+void ApiServer::status(const httplib::Request& request, httplib::Response& response) {
+  if (const auto job = find_job(request, response)) send_json(response, 200, job_json(*job));
+}
+
+void ApiServer::result(const httplib::Request& request, httplib::Response& response) {
+  const auto job = find_job(request, response);
+  if (!job) return;
+  const auto file = result_file(*job, response);
+  if (!file) return;
+  auto stream = std::make_shared<std::ifstream>(*file, std::ios::binary);
+  const auto size = std::filesystem::file_size(*file);
+  response.set_header("Content-Disposition",
+                      "attachment; filename=\"job-" + std::to_string(job->id) + ".h5\"");
+  response.set_content_provider(
+      size, "application/x-hdf5",
+      [stream](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+        std::vector<char> buffer(std::min(length, kDownloadChunkBytes));
+        stream->seekg(static_cast<std::streamoff>(offset));
+        stream->read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+        if (stream->gcount() <= 0) return false;
+        return sink.write(buffer.data(), static_cast<std::size_t>(stream->gcount()));
+      });
+}
+
+void ApiServer::series(const httplib::Request& request, httplib::Response& response) {
+  const auto job = find_job(request, response);
+  if (!job) return;
+  if (!request.has_param("name")) {
+    send_error(response, 400, "query parameter name is required (the series to read)");
+    return;
+  }
+  if (!series_reader_) {
+    send_error(response, 501,
+               "quick-look series need the core's result reader, which this liqdemd was built "
+               "without; download the HDF5 from /v1/jobs/{id}/result instead");
+    return;
+  }
+  const auto file = result_file(*job, response);
+  if (!file) return;
+  try {
+    send_json(response, 200, series_reader_(*file, request.get_param_value("name")));
+  } catch (const std::invalid_argument& error) {
+    send_error(response, 404, error.what());
+  }
+}
+
+void ApiServer::cancel(const httplib::Request& request, httplib::Response& response) {
+  const auto id = path_job_id(request);
+  const auto outcome = id ? queue_.request_cancel(*id) : CancelOutcome::not_found;
+  if (outcome == CancelOutcome::not_found) {
+    send_error(response, 404, "no job " + request.matches[1].str());
+    return;
+  }
+  if (outcome == CancelOutcome::cancelling) workers_.interrupt(*id);
+  const auto job = queue_.find(*id);
+  if (outcome == CancelOutcome::already_finished) {
+    send_error(response, 409,
+               "job " + std::to_string(*id) + " already " + std::string(to_string(job->state)));
+    return;
+  }
+  send_json(response, outcome == CancelOutcome::cancelled ? 200 : 202, job_json(*job));
+}
+
+void ApiServer::health(const httplib::Request&, httplib::Response& response) {
+  nlohmann::json jobs = nlohmann::json::object();
+  for (const auto& [state, count] : queue_.count_by_state()) jobs[std::string(to_string(state))] = count;
+  send_json(response, 200,
+            {{"status", "ok"}, {"workers", workers_.worker_count()}, {"jobs", jobs}});
+}
+
+void ApiServer::openapi(const httplib::Request&, httplib::Response& response) {
+  response.status = 200;
+  response.set_content(std::string(openapi_document()), "application/json");
+}
+
+}  // namespace liqdem::service

@@ -1,0 +1,74 @@
+#pragma once
+// The HTTP API under /v1 (described by server/openapi.json). Every route is registered from
+// one table, which routes() exposes so a test can hold it against the OpenAPI document.
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <httplib.h>
+
+#include "server/CaseRunner.hpp"
+#include "server/ResultFolder.hpp"
+#include "server/queue/JobQueue.hpp"
+#include "server/workers/WorkerPool.hpp"
+
+namespace liqdem::service {
+
+struct ApiSettings {
+  std::size_t max_body_bytes = 16u << 20;
+  std::string token;  // when set, every route except GET /v1/health needs "Bearer <token>"
+};
+
+struct Route {
+  std::string method;  // "GET", "POST"
+  std::string path;    // OpenAPI form, e.g. "/v1/jobs/{id}"
+};
+
+class ApiServer {
+ public:
+  ApiServer(JobQueue& queue, WorkerPool& workers, const ResultFolder& results, CaseRunner& runner,
+            SeriesReader series_reader, ApiSettings settings);
+
+  const std::vector<Route>& routes() const { return routes_; }
+  // Port 0 picks a free port; returns the bound port. Throws if the address cannot be bound.
+  int bind(const std::string& host, int port);
+  // Serves until stop(); call after bind().
+  void serve();
+  void stop();
+  bool is_running() const { return server_.is_running(); }
+
+ private:
+  using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
+  void add_route(const std::string& method, const std::string& path, Handler handler);
+  void install_routes();
+  void install_guards();
+
+  // Sends 404 when the route's {id} names no job.
+  std::optional<JobRecord> find_job(const httplib::Request& request, httplib::Response& response);
+  // Sends 409 / 403 / 500 when the job has no result file to serve.
+  std::optional<std::filesystem::path> result_file(const JobRecord& job,
+                                                   httplib::Response& response);
+
+  void submit(const httplib::Request& request, httplib::Response& response);
+  void list(const httplib::Request& request, httplib::Response& response);
+  void status(const httplib::Request& request, httplib::Response& response);
+  void result(const httplib::Request& request, httplib::Response& response);
+  void series(const httplib::Request& request, httplib::Response& response);
+  void cancel(const httplib::Request& request, httplib::Response& response);
+  void health(const httplib::Request& request, httplib::Response& response);
+  void openapi(const httplib::Request& request, httplib::Response& response);
+
+  JobQueue& queue_;
+  WorkerPool& workers_;
+  const ResultFolder& results_;
+  CaseRunner& runner_;
+  SeriesReader series_reader_;
+  ApiSettings settings_;
+  std::vector<Route> routes_;
+  httplib::Server server_;
+};
+
+}  // namespace liqdem::service

@@ -1,0 +1,22 @@
+#include "server/http/JsonResponses.hpp"
+
+namespace liqdem::service {
+
+void send_json(httplib::Response& response, int status, const nlohmann::json& body) {
+  response.status = status;
+  response.set_content(body.dump(), "application/json");
+}
+
+void send_error(httplib::Response& response, int status, const std::string& message) {
+  send_json(response, status, {{"error", message}});
+}
+
+void send_case_errors(httplib::Response& response, const std::vector<CaseError>& errors) {
+  auto list = nlohmann::json::array();
+  for (const auto& error : errors) list.push_back({{"path", error.path}, {"message", error.message}});
+  send_json(response, 400,
+            {{"error", "the case is invalid (" + std::to_string(errors.size()) + " errors)"},
+             {"errors", list}});
+}
+
+}  // namespace liqdem::service

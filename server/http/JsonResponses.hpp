@@ -1,0 +1,18 @@
+#pragma once
+// Every response body of the API is JSON; errors are {"error": message} and an invalid case
+// adds "errors": [{path, message}, ...].
+#include <string>
+#include <vector>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "core/scene/CaseRun.hpp"
+
+namespace liqdem::service {
+
+void send_json(httplib::Response& response, int status, const nlohmann::json& body);
+void send_error(httplib::Response& response, int status, const std::string& message);
+void send_case_errors(httplib::Response& response, const std::vector<CaseError>& errors);
+
+}  // namespace liqdem::service

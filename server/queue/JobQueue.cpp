@@ -1,0 +1,330 @@
+#include "server/queue/JobQueue.hpp"
+
+#include <stdexcept>
+
+namespace liqdem::service {
+
+namespace {
+
+constexpr int kSchemaVersion = 1;
+constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
+
+constexpr const char* kJobColumns =
+    "id, state, progress, simulated_time, stage, particle_steps_per_second, eta_seconds, error, "
+    "depends_on, attempts, cancel_requested, created_at, started_at, finished_at, summary_json";
+
+std::string with_now(std::string sql) {
+  for (auto at = sql.find("NOW"); at != std::string::npos; at = sql.find("NOW", at)) {
+    sql.replace(at, 3, kNow);
+  }
+  return sql;
+}
+
+JobRecord read_job(const SqliteStatement& row) {
+  JobRecord job;
+  job.id = row.column_int(0);
+  job.state = parse_job_state(row.column_text(1));
+  job.progress = row.column_double(2);
+  job.simulated_time = row.column_double(3);
+  job.stage = row.column_text(4);
+  job.particle_steps_per_second = row.column_double(5);
+  job.eta_seconds = row.column_optional_double(6);
+  job.error = row.column_text(7);
+  job.depends_on = row.column_optional_int(8);
+  job.attempts = static_cast<int>(row.column_int(9));
+  job.cancel_requested = row.column_int(10) != 0;
+  job.created_at = row.column_text(11);
+  job.started_at = row.column_text(12);
+  job.finished_at = row.column_text(13);
+  if (!row.is_null(14)) job.summary = nlohmann::json::parse(row.column_text(14));
+  return job;
+}
+
+}  // namespace
+
+JobQueue::JobQueue(const std::filesystem::path& db_file) : db_(db_file) {
+  auto mode = db_.prepare("PRAGMA journal_mode=WAL");
+  if (!mode.step() || mode.column_text(0) != "wal") {
+    throw std::runtime_error("job database " + db_file.string() +
+                             " cannot use WAL journal mode (is it on a network file system?)");
+  }
+  // NORMAL in WAL mode keeps every commit across a process crash (kill -9); only a power loss
+  // can drop the last commits.
+  db_.execute("PRAGMA synchronous=NORMAL");
+  db_.execute("PRAGMA foreign_keys=ON");
+  create_schema();
+}
+
+template <class Body>
+auto JobQueue::write(Body&& body) {
+  std::lock_guard lock(mutex_);
+  SqliteWriteTransaction transaction(db_);
+  if constexpr (std::is_void_v<decltype(body())>) {
+    body();
+    transaction.commit();
+  } else {
+    auto result = body();
+    transaction.commit();
+    return result;
+  }
+}
+
+template <class Body>
+auto JobQueue::read(Body&& body) {
+  std::lock_guard lock(mutex_);
+  return body();
+}
+
+void JobQueue::create_schema() {
+  write([&] {
+    auto version = db_.prepare("PRAGMA user_version");
+    version.step();
+    const auto found = version.column_int(0);
+    if (found == kSchemaVersion) return;
+    if (found != 0) {
+      throw std::runtime_error("job database has schema version " + std::to_string(found) +
+                               ", this liqdemd reads version " + std::to_string(kSchemaVersion));
+    }
+    db_.execute(R"sql(
+      CREATE TABLE jobs (
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
+        case_json TEXT NOT NULL,
+        state TEXT NOT NULL DEFAULT 'queued'
+          CHECK (state IN ('queued','running','succeeded','failed','cancelled')),
+        progress REAL NOT NULL DEFAULT 0,
+        simulated_time REAL NOT NULL DEFAULT 0,
+        stage TEXT NOT NULL DEFAULT '',
+        particle_steps_per_second REAL NOT NULL DEFAULT 0,
+        eta_seconds REAL,
+        error TEXT NOT NULL DEFAULT '',
+        depends_on INTEGER REFERENCES jobs(id),
+        attempts INTEGER NOT NULL DEFAULT 0,
+        cancel_requested INTEGER NOT NULL DEFAULT 0,
+        summary_json TEXT,
+        created_at TEXT NOT NULL,
+        started_at TEXT,
+        finished_at TEXT
+      );
+      CREATE INDEX jobs_by_state ON jobs(state, id);
+      CREATE INDEX jobs_by_dependency ON jobs(depends_on);
+    )sql");
+    db_.execute("PRAGMA user_version=" + std::to_string(kSchemaVersion));
+  });
+}
+
+JobId JobQueue::submit(const nlohmann::json& case_json, std::optional<JobId> depends_on) {
+  return write([&] {
+    auto insert = db_.prepare(
+        with_now("INSERT INTO jobs(case_json, depends_on, created_at) VALUES(?1, ?2, NOW) "
+                 "RETURNING id"));
+    insert.bind(1, case_json.dump()).bind(2, depends_on);
+    insert.step();
+    const JobId id = insert.column_int(0);
+    insert.run();
+    if (depends_on) fail_jobs_with_dead_dependency();
+    return id;
+  });
+}
+
+std::optional<JobRecord> JobQueue::find(JobId id) {
+  return read([&]() -> std::optional<JobRecord> {
+    auto select = db_.prepare(std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id=?1");
+    select.bind(1, id);
+    if (!select.step()) return std::nullopt;
+    return read_job(select);
+  });
+}
+
+std::vector<JobRecord> JobQueue::list(std::optional<JobState> state, int limit, int offset) {
+  return read([&] {
+    auto select = db_.prepare(std::string("SELECT ") + kJobColumns +
+                              " FROM jobs WHERE ?1 IS NULL OR state=?1 "
+                              "ORDER BY id DESC LIMIT ?2 OFFSET ?3");
+    if (state) select.bind(1, to_string(*state));
+    select.bind(2, std::int64_t{limit}).bind(3, std::int64_t{offset});
+    std::vector<JobRecord> jobs;
+    while (select.step()) jobs.push_back(read_job(select));
+    return jobs;
+  });
+}
+
+std::int64_t JobQueue::count(std::optional<JobState> state) {
+  return read([&] {
+    auto select = db_.prepare("SELECT count(*) FROM jobs WHERE ?1 IS NULL OR state=?1");
+    if (state) select.bind(1, to_string(*state));
+    select.step();
+    return select.column_int(0);
+  });
+}
+
+std::map<JobState, std::int64_t> JobQueue::count_by_state() {
+  return read([&] {
+    std::map<JobState, std::int64_t> counts;
+    for (auto state : {JobState::queued, JobState::running, JobState::succeeded,
+                       JobState::failed, JobState::cancelled}) {
+      counts[state] = 0;
+    }
+    auto select = db_.prepare("SELECT state, count(*) FROM jobs GROUP BY state");
+    while (select.step()) counts[parse_job_state(select.column_text(0))] = select.column_int(1);
+    return counts;
+  });
+}
+
+std::optional<ClaimedJob> JobQueue::claim_next() {
+  return write([&]() -> std::optional<ClaimedJob> {
+    auto claim = db_.prepare(with_now(R"sql(
+      UPDATE jobs SET state='running', attempts=attempts+1, started_at=NOW, progress=0,
+                      simulated_time=0, stage='', particle_steps_per_second=0, eta_seconds=NULL
+      WHERE state='queued' AND id=(
+        SELECT j.id FROM jobs j LEFT JOIN jobs d ON d.id=j.depends_on
+        WHERE j.state='queued' AND (j.depends_on IS NULL OR d.state='succeeded')
+        ORDER BY j.id LIMIT 1)
+      RETURNING id, case_json, depends_on, attempts)sql"));
+    if (!claim.step()) return std::nullopt;
+    ClaimedJob job{claim.column_int(0), nlohmann::json::parse(claim.column_text(1)),
+                   claim.column_optional_int(2), static_cast<int>(claim.column_int(3))};
+    claim.run();
+    return job;
+  });
+}
+
+bool JobQueue::report_progress(JobId id, const RunProgress& progress) {
+  return write([&] {
+    auto update = db_.prepare(R"sql(
+      UPDATE jobs SET progress=?2, simulated_time=?3, stage=?4, particle_steps_per_second=?5,
+                      eta_seconds=?6
+      WHERE id=?1 AND state='running' RETURNING cancel_requested)sql");
+    update.bind(1, id)
+        .bind(2, progress.fraction)
+        .bind(3, progress.simulated_time)
+        .bind(4, progress.stage)
+        .bind(5, progress.particle_steps_per_second)
+        .bind(6, progress.eta_seconds);
+    if (!update.step()) return false;
+    const bool cancel = update.column_int(0) != 0;
+    update.run();
+    return cancel;
+  });
+}
+
+bool JobQueue::cancel_requested(JobId id) {
+  return read([&] {
+    auto select = db_.prepare("SELECT cancel_requested FROM jobs WHERE id=?1");
+    select.bind(1, id);
+    return select.step() && select.column_int(0) != 0;
+  });
+}
+
+void JobQueue::finish_succeeded(JobId id, const RunSummary& summary) {
+  const nlohmann::json summary_json{
+      {"wall_seconds", summary.wall_seconds},
+      {"steps", summary.steps},
+      {"particle_steps_per_second", summary.particle_steps_per_second},
+      {"liquefied", summary.liquefied}};
+  write([&] {
+    db_.prepare(with_now(R"sql(
+      UPDATE jobs SET state='succeeded', progress=1, eta_seconds=0, summary_json=?2,
+                      finished_at=NOW
+      WHERE id=?1 AND state='running')sql"))
+        .bind(1, id)
+        .bind(2, summary_json.dump())
+        .run();
+  });
+}
+
+void JobQueue::finish(JobId id, JobState state, const std::string& error) {
+  write([&] {
+    db_.prepare(with_now(R"sql(
+      UPDATE jobs SET state=?2, error=?3, eta_seconds=NULL, finished_at=NOW
+      WHERE id=?1 AND state='running')sql"))
+        .bind(1, id)
+        .bind(2, to_string(state))
+        .bind(3, error)
+        .run();
+    fail_jobs_with_dead_dependency();
+  });
+}
+
+void JobQueue::finish_failed(JobId id, const std::string& error) {
+  finish(id, JobState::failed, error);
+}
+
+void JobQueue::finish_cancelled(JobId id) { finish(id, JobState::cancelled, ""); }
+
+void JobQueue::requeue(JobId id) {
+  write([&] {
+    db_.prepare(R"sql(
+      UPDATE jobs SET state='queued', progress=0, simulated_time=0, stage='',
+                      particle_steps_per_second=0, eta_seconds=NULL, started_at=NULL
+      WHERE id=?1 AND state='running')sql")
+        .bind(1, id)
+        .run();
+  });
+}
+
+CancelOutcome JobQueue::request_cancel(JobId id) {
+  return write([&] {
+    auto select = db_.prepare("SELECT state FROM jobs WHERE id=?1");
+    select.bind(1, id);
+    if (!select.step()) return CancelOutcome::not_found;
+    const auto state = parse_job_state(select.column_text(0));
+    if (state == JobState::queued) {
+      db_.prepare(with_now("UPDATE jobs SET state='cancelled', cancel_requested=1, "
+                           "finished_at=NOW WHERE id=?1"))
+          .bind(1, id)
+          .run();
+      fail_jobs_with_dead_dependency();
+      return CancelOutcome::cancelled;
+    }
+    if (state == JobState::running) {
+      db_.prepare("UPDATE jobs SET cancel_requested=1 WHERE id=?1").bind(1, id).run();
+      return CancelOutcome::cancelling;
+    }
+    return CancelOutcome::already_finished;
+  });
+}
+
+RecoveryReport JobQueue::recover_interrupted(int max_attempts) {
+  return write([&] {
+    RecoveryReport report;
+    db_.prepare(with_now("UPDATE jobs SET state='cancelled', finished_at=NOW "
+                         "WHERE state='running' AND cancel_requested=1"))
+        .run();
+    report.cancelled = db_.changes();
+    db_.prepare(with_now(R"sql(
+      UPDATE jobs SET state='failed', finished_at=NOW,
+        error='interrupted ' || attempts || ' times while running (the daemon stopped without '
+              || 'finishing it), the limit is ' || ?1 || ' attempts; not run again'
+      WHERE state='running' AND attempts>=?1)sql"))
+        .bind(1, std::int64_t{max_attempts})
+        .run();
+    report.failed = db_.changes();
+    db_.prepare(R"sql(
+      UPDATE jobs SET state='queued', progress=0, simulated_time=0, stage='',
+                      particle_steps_per_second=0, eta_seconds=NULL, started_at=NULL
+      WHERE state='running')sql")
+        .run();
+    report.requeued = db_.changes();
+    fail_jobs_with_dead_dependency();
+    return report;
+  });
+}
+
+void JobQueue::fail_jobs_with_dead_dependency() {
+  auto fail_round = db_.prepare(with_now(R"sql(
+    UPDATE jobs SET state='failed', finished_at=NOW,
+      error=(SELECT 'starts from job ' || d.id || ', which ' ||
+                    CASE d.state WHEN 'cancelled' THEN 'was cancelled' ELSE 'failed' END
+             FROM jobs d WHERE d.id=jobs.depends_on)
+    WHERE state='queued' AND depends_on IN
+      (SELECT id FROM jobs WHERE state IN ('failed','cancelled')))sql"));
+  // Each round fails one more generation of a chain; a chain has at most as many generations
+  // as there are jobs, and each round fails at least one job or ends the loop.
+  while (true) {
+    fail_round.run();
+    if (db_.changes() == 0) break;
+    fail_round.reset();
+  }
+}
+
+}  // namespace liqdem::service
