@@ -73,10 +73,37 @@ void ApiServer::add_route(const std::string& method, const std::string& path, Ha
   if (method == "GET") {
     server_.Get(pattern, std::move(handler));
   } else if (method == "POST") {
-    server_.Post(pattern, std::move(handler));
+    // The body is read here, counted, so that a chunked body (which announces no length)
+    // cannot grow past the limit either.
+    server_.Post(pattern, [this, handler = std::move(handler)](
+                              const httplib::Request& request, httplib::Response& response,
+                              const httplib::ContentReader& read_content) {
+      std::string body;
+      bool too_large = false;
+      read_content([&](const char* data, std::size_t length) {
+        too_large = body.size() + length > settings_.max_body_bytes;
+        if (!too_large) body.append(data, length);
+        return !too_large;
+      });
+      if (too_large) {
+        send_too_large(response);
+        return;
+      }
+      auto with_body = request;
+      with_body.body = std::move(body);
+      handler(with_body, response);
+    });
   } else {
     throw std::logic_error("ApiServer: no registration for method " + method);
   }
+}
+
+void ApiServer::send_too_large(httplib::Response& response) const {
+  send_error(response, 413,
+             "request body exceeds the limit of " + std::to_string(settings_.max_body_bytes) +
+                 " bytes (--max-body-bytes)");
+  // The rest of the body is still unread in the connection.
+  response.set_header("Connection", "close");
 }
 
 void ApiServer::install_routes() {
@@ -101,15 +128,11 @@ void ApiServer::install_guards() {
   server_.set_keep_alive_timeout(2);
   server_.set_pre_routing_handler([this](const httplib::Request& request,
                                          httplib::Response& response) {
-    // Refuse an announced oversize body before reading it; the connection is then closed
-    // because the unread body is still in it.
+    // Refuse an announced oversize body before reading it.
     if (request.has_header("Content-Length")) {
       const auto length = parse_integer(request.get_header_value("Content-Length"));
       if (!length || static_cast<std::uint64_t>(*length) > settings_.max_body_bytes) {
-        send_error(response, 413,
-                   "request body exceeds the limit of " +
-                       std::to_string(settings_.max_body_bytes) + " bytes (--max-body-bytes)");
-        response.set_header("Connection", "close");
+        send_too_large(response);
         return httplib::Server::HandlerResponse::Handled;
       }
     }
@@ -128,9 +151,7 @@ void ApiServer::install_guards() {
     if (response.status == 404) {
       send_error(response, 404, "no route " + request.method + " " + request.path);
     } else if (response.status == 413) {
-      send_error(response, 413,
-                 "request body exceeds the limit of " + std::to_string(settings_.max_body_bytes) +
-                     " bytes (--max-body-bytes)");
+      send_too_large(response);
     } else {
       send_error(response, response.status, "HTTP status " + std::to_string(response.status));
     }

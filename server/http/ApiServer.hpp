@@ -45,6 +45,7 @@ class ApiServer {
   void add_route(const std::string& method, const std::string& path, Handler handler);
   void install_routes();
   void install_guards();
+  void send_too_large(httplib::Response& response) const;
 
   // Sends 404 when the route's {id} names no job.
   std::optional<JobRecord> find_job(const httplib::Request& request, httplib::Response& response);

@@ -43,8 +43,7 @@ JobRecord read_job(const SqliteStatement& row) {
 }  // namespace
 
 JobQueue::JobQueue(const std::filesystem::path& db_file) : db_(db_file) {
-  auto mode = db_.prepare("PRAGMA journal_mode=WAL");
-  if (!mode.step() || mode.column_text(0) != "wal") {
+  if (auto mode = db_.prepare("PRAGMA journal_mode=WAL"); !mode.step() || mode.column_text(0) != "wal") {
     throw std::runtime_error("job database " + db_file.string() +
                              " cannot use WAL journal mode (is it on a network file system?)");
   }
