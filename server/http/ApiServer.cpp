@@ -20,6 +20,9 @@ constexpr int kDefaultListLimit = 50;
 constexpr int kMaxListLimit = 1000;
 // Result files are streamed in pieces of this size, so a large HDF5 never sits in memory.
 constexpr std::size_t kDownloadChunkBytes = 1u << 20;
+// A body somewhat over the limit is read to its end and dropped, so the client reads the 413
+// instead of a connection reset; a body this much over it is cut off.
+constexpr std::size_t kDrainBytes = 1u << 20;
 
 std::optional<std::int64_t> parse_integer(const std::string& text) {
   std::int64_t value = 0;
@@ -67,9 +70,21 @@ ApiServer::ApiServer(JobQueue& queue, WorkerPool& workers, const ResultFolder& r
   install_routes();
 }
 
-void ApiServer::add_route(const std::string& method, const std::string& path, Handler handler) {
+void ApiServer::add_route(const std::string& method, const std::string& path, Handler handler,
+                          Access access) {
   routes_.push_back({method, path});
   const auto pattern = path_pattern(path);
+  if (access == Access::token && !settings_.token.empty()) {
+    handler = [this, handler = std::move(handler)](const httplib::Request& request,
+                                                   httplib::Response& response) {
+      if (bearer_token_matches(request.get_header_value("Authorization"), settings_.token)) {
+        handler(request, response);
+        return;
+      }
+      send_error(response, 401, "this daemon needs \"Authorization: Bearer <token>\"");
+      response.set_header("WWW-Authenticate", "Bearer");
+    };
+  }
   if (method == "GET") {
     server_.Get(pattern, std::move(handler));
   } else if (method == "POST") {
@@ -79,16 +94,18 @@ void ApiServer::add_route(const std::string& method, const std::string& path, Ha
                               const httplib::Request& request, httplib::Response& response,
                               const httplib::ContentReader& read_content) {
       std::string body;
-      bool too_large = false;
-      read_content([&](const char* data, std::size_t length) {
-        too_large = body.size() + length > settings_.max_body_bytes;
-        if (!too_large) body.append(data, length);
-        return !too_large;
+      std::size_t received = 0;
+      const bool complete = read_content([&](const char* data, std::size_t length) {
+        received += length;
+        if (received <= settings_.max_body_bytes) body.append(data, length);
+        return received <= settings_.max_body_bytes + kDrainBytes;
       });
-      if (too_large) {
-        send_too_large(response);
+      // httplib answers an announced oversize body with 413 itself, after skipping it.
+      if (received > settings_.max_body_bytes || response.status == 413) {
+        send_too_large(response, complete);
         return;
       }
+      if (!complete) return;  // the client went away mid-body
       auto with_body = request;
       with_body.body = std::move(body);
       handler(with_body, response);
@@ -98,12 +115,12 @@ void ApiServer::add_route(const std::string& method, const std::string& path, Ha
   }
 }
 
-void ApiServer::send_too_large(httplib::Response& response) const {
+void ApiServer::send_too_large(httplib::Response& response, bool body_drained) const {
   send_error(response, 413,
              "request body exceeds the limit of " + std::to_string(settings_.max_body_bytes) +
                  " bytes (--max-body-bytes)");
-  // The rest of the body is still unread in the connection.
-  response.set_header("Connection", "close");
+  // Whatever is left of the body is still in the connection, so it cannot carry another request.
+  if (!body_drained) response.set_header("Connection", "close");
 }
 
 void ApiServer::install_routes() {
@@ -118,7 +135,7 @@ void ApiServer::install_routes() {
   add_route("GET", "/v1/jobs/{id}/result", bound(&ApiServer::result));
   add_route("GET", "/v1/jobs/{id}/series", bound(&ApiServer::series));
   add_route("POST", "/v1/jobs/{id}/cancel", bound(&ApiServer::cancel));
-  add_route("GET", "/v1/health", bound(&ApiServer::health));
+  add_route("GET", "/v1/health", bound(&ApiServer::health), Access::open);
   add_route("GET", "/v1/openapi.json", bound(&ApiServer::openapi));
 }
 
@@ -128,20 +145,13 @@ void ApiServer::install_guards() {
   server_.set_keep_alive_timeout(2);
   server_.set_pre_routing_handler([this](const httplib::Request& request,
                                          httplib::Response& response) {
-    // Refuse an announced oversize body before reading it.
+    // A body far over the limit is refused without reading it.
     if (request.has_header("Content-Length")) {
       const auto length = parse_integer(request.get_header_value("Content-Length"));
-      if (!length || static_cast<std::uint64_t>(*length) > settings_.max_body_bytes) {
-        send_too_large(response);
+      if (!length || static_cast<std::uint64_t>(*length) > settings_.max_body_bytes + kDrainBytes) {
+        send_too_large(response, false);
         return httplib::Server::HandlerResponse::Handled;
       }
-    }
-    if (!settings_.token.empty() && request.path != "/v1/health" &&
-        !bearer_token_matches(request.get_header_value("Authorization"), settings_.token)) {
-      send_error(response, 401, "this daemon needs \"Authorization: Bearer <token>\"");
-      response.set_header("WWW-Authenticate", "Bearer");
-      response.set_header("Connection", "close");
-      return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;
   });
@@ -151,7 +161,7 @@ void ApiServer::install_guards() {
     if (response.status == 404) {
       send_error(response, 404, "no route " + request.method + " " + request.path);
     } else if (response.status == 413) {
-      send_too_large(response);
+      send_too_large(response, true);
     } else {
       send_error(response, response.status, "HTTP status " + std::to_string(response.status));
     }

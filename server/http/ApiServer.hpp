@@ -42,10 +42,12 @@ class ApiServer {
 
  private:
   using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
-  void add_route(const std::string& method, const std::string& path, Handler handler);
+  enum class Access { token, open };  // open: served without the token (health checks)
+  void add_route(const std::string& method, const std::string& path, Handler handler,
+                 Access access = Access::token);
   void install_routes();
   void install_guards();
-  void send_too_large(httplib::Response& response) const;
+  void send_too_large(httplib::Response& response, bool body_drained) const;
 
   // Sends 404 when the route's {id} names no job.
   std::optional<JobRecord> find_job(const httplib::Request& request, httplib::Response& response);
