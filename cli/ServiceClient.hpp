@@ -1,0 +1,47 @@
+#pragma once
+// The CLI's side of the HTTP API (cpp-httplib's Client): one call per route, errors as
+// exceptions that tell "the server said no" from "no server there".
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+namespace liqdem::cli {
+
+using JobId = std::int64_t;
+
+// No answer from the daemon (not running, wrong address, timeout).
+struct ServiceUnreachable : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The daemon answered with an error status; body is its JSON ({"error", maybe "errors"}).
+struct ServiceRefused : std::runtime_error {
+  ServiceRefused(int status, nlohmann::json body);
+  int status;
+  nlohmann::json body;
+};
+
+class ServiceClient {
+ public:
+  // base_url like "http://127.0.0.1:7431" (a bare host:port means http); token may be empty.
+  ServiceClient(const std::string& base_url, const std::string& token);
+
+  nlohmann::json submit(const nlohmann::json& case_json);
+  nlohmann::json job(JobId id);
+  nlohmann::json list(const std::optional<std::string>& state, int limit, int offset);
+  nlohmann::json cancel(JobId id);
+  // Streams the result into file (through file.partial, renamed when complete); returns bytes.
+  std::uintmax_t fetch(JobId id, const std::filesystem::path& file);
+
+ private:
+  nlohmann::json answer(const httplib::Result& result, int expected_class);
+  std::string base_url_;
+  httplib::Client client_;
+};
+
+}  // namespace liqdem::cli
