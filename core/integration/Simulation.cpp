@@ -114,6 +114,7 @@ void Simulation::prepare() {
   thread_force_.assign(threads_ > 1 ? threads_ - 1 : 0, std::vector<Vec3>(n));
   thread_torque_.assign(threads_ > 1 ? threads_ - 1 : 0, std::vector<Vec3>(n));
   rebuild_neighbours();
+  if (pending_history_) apply_history();
   prepared_ = true;
   if (!forces_current_) {
     // Velocity Verlet needs the forces of the starting state; the shear springs do not advance.
@@ -131,6 +132,21 @@ void Simulation::prepare() {
 
 void Simulation::rebuild_neighbours() {
   neighbours_.build(particles_, domain_);
+  // Per-pair spring and dashpot constants change only with the pair, so they are computed here
+  // rather than in every step's pair loop.
+  const std::size_t pairs = neighbours_.pair_count();
+  pair_kn_.resize(pairs);
+  pair_cn_.resize(pairs);
+  const double two_zeta = 2.0 * contact_.damping_ratio();
+  for (std::size_t i = 0; i + 1 < neighbours_.first.size(); ++i) {
+    for (std::uint32_t k = neighbours_.first[i]; k < neighbours_.first[i + 1]; ++k) {
+      const std::uint32_t j = neighbours_.neighbour[k];
+      const double kn = contact_.normal_stiffness(i, j);
+      const double meff = particles_.mass[i] * particles_.mass[j] / (particles_.mass[i] + particles_.mass[j]);
+      pair_kn_[k] = kn;
+      pair_cn_[k] = two_zeta * std::sqrt(meff * kn);
+    }
+  }
   // Split particles into ranges of equal pair counts so threads share the pair work evenly.
   const std::size_t n = particles_.size();
   const auto& first = neighbours_.first;
@@ -201,8 +217,6 @@ void Simulation::add_pair_forces_range(std::size_t begin, std::size_t end, Vec3*
                                        Vec3* torque, double shear_dt) {
   const ParticleArrays& p = particles_;
   const NeighbourList& nl = neighbours_;
-  const std::vector<double>& s = contact_.half_link_stiffness();
-  const double two_zeta = 2.0 * contact_.damping_ratio();
   const double ratio = contact_.shear_ratio();
   const double sqrt_ratio = std::sqrt(ratio);
   const double mu = contact_.parameters().friction;
@@ -213,7 +227,7 @@ void Simulation::add_pair_forces_range(std::size_t begin, std::size_t end, Vec3*
     const Vec3 xi = p.position[i];
     const Vec3 vi = velocity_eval_[i];
     const Vec3 wi = angular_eval_[i];
-    const double ri = p.radius[i], mi = p.mass[i], si = s[i];
+    const double ri = p.radius[i];
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
     for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k) {
       const std::uint32_t j = nl.neighbour[k];
@@ -222,16 +236,16 @@ void Simulation::add_pair_forces_range(std::size_t begin, std::size_t end, Vec3*
       const double rj = p.radius[j];
       const double rsum = ri + rj;
       const double d2 = d.squaredNorm();
-      if (d2 >= rsum * rsum) {
+      // Touching (zero overlap) counts: an approaching pair feels its dashpot from first contact.
+      if (d2 > rsum * rsum) {
         shear[k].setZero();
         continue;
       }
       const double dist = std::sqrt(d2);
       const Vec3 nrm = d / dist;  // from i to j
       const double overlap = rsum - dist;
-      const double kn = si * s[j] / (si + s[j]);
-      const double meff = mi * p.mass[j] / (mi + p.mass[j]);
-      const double cn = two_zeta * std::sqrt(meff * kn);
+      const double kn = pair_kn_[k];
+      const double cn = pair_cn_[k];
       const Vec3 vrel = velocity_eval_[j] - vi - (ri * wi + rj * angular_eval_[j]).cross(nrm);
       const double vn = vrel.dot(nrm);
       const double fn = kn * overlap - cn * vn;
@@ -322,7 +336,7 @@ void Simulation::add_wall_forces(double shear_dt) {
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : fx, fy, fz)
     for (std::size_t i = 0; i < n; ++i) {
       const double overlap = p.radius[i] - w.distance(p.position[i]);
-      if (overlap <= 0) {
+      if (overlap < 0) {
         w.shear[i].setZero();
         continue;
       }
@@ -404,6 +418,44 @@ void Simulation::step() {
 
 void Simulation::run(long long steps) {
   for (long long s = 0; s < steps; ++s) step();
+}
+
+ContactHistory Simulation::contact_history() const {
+  ContactHistory h;
+  const NeighbourList& nl = neighbours_;
+  for (std::size_t i = 0; i + 1 < nl.first.size(); ++i)
+    for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k)
+      if (nl.shear[k].squaredNorm() > 0) {
+        h.pairs.push_back(static_cast<std::int32_t>(i));
+        h.pairs.push_back(static_cast<std::int32_t>(nl.neighbour[k]));
+        h.shear.push_back(nl.shear[k]);
+      }
+  for (const PlaneWall& w : walls_) h.wall_shear.push_back(w.shear);
+  return h;
+}
+
+void Simulation::restore_contact_history(ContactHistory history) {
+  if (history.pairs.size() != 2 * history.shear.size())
+    throw std::invalid_argument("contact history: pairs and shear springs differ in count");
+  pending_history_ = std::move(history);
+  prepared_ = false;
+}
+
+void Simulation::apply_history() {
+  const ContactHistory& h = *pending_history_;
+  NeighbourList& nl = neighbours_;
+  const std::size_t n = particles_.size();
+  for (std::size_t c = 0; c < h.shear.size(); ++c) {
+    const auto i = static_cast<std::size_t>(h.pairs[2 * c]);
+    const auto j = static_cast<std::uint32_t>(h.pairs[2 * c + 1]);
+    if (i >= n || j >= n) throw std::invalid_argument("contact history: particle index out of range");
+    const auto begin = nl.neighbour.begin() + nl.first[i], end = nl.neighbour.begin() + nl.first[i + 1];
+    const auto it = std::lower_bound(begin, end, j);
+    if (it != end && *it == j) nl.shear[it - nl.neighbour.begin()] = h.shear[c];
+  }
+  for (std::size_t w = 0; w < std::min(walls_.size(), h.wall_shear.size()); ++w)
+    if (h.wall_shear[w].size() == n) walls_[w].shear = h.wall_shear[w];
+  pending_history_.reset();
 }
 
 EnergyBudget Simulation::energy() const {
