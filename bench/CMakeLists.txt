@@ -2,3 +2,8 @@
 add_executable(liqdem_packing_bench packing_bench.cpp)
 target_link_libraries(liqdem_packing_bench PRIVATE liqdem_core CLI11::CLI11)
 liqdem_warnings(liqdem_packing_bench)
+
+# The job service: submissions per second and status latency over loopback.
+add_executable(liqdem_service_bench service_bench.cpp)
+target_link_libraries(liqdem_service_bench PRIVATE liqdem_service)
+liqdem_warnings(liqdem_service_bench)

@@ -203,7 +203,6 @@ class Commands {
     run_options.result_file = options_.output.empty()
                                   ? std::filesystem::path(options_.case_file.stem().string() + ".h5")
                                   : options_.output;
-    run_options.start_from = local_start_from(case_json);
     run_options.threads = options_.threads;
     run_options.cancel = streams_.interrupted;
     ProgressDisplay display(streams_.err, streams_.err_is_terminal && !options_.json,
@@ -274,24 +273,6 @@ class Commands {
   }
 
   bool interrupted() const { return streams_.interrupted && *streams_.interrupted; }
-
-  // A local run starts from a result file named relative to the case file.
-  std::optional<std::filesystem::path> local_start_from(const nlohmann::json& case_json) const {
-    const auto start_from = case_json.find("start_from");
-    if (start_from == case_json.end()) return std::nullopt;
-    if (!start_from->is_object() || !start_from->contains("file") ||
-        !(*start_from)["file"].is_string()) {
-      throw UsageError(
-          "/start_from: a local run starts from a result file, {\"file\": \"packing.h5\"}; "
-          "{\"job\": id} works only when the case is submitted to liqdemd");
-    }
-    auto file = std::filesystem::path((*start_from)["file"].get<std::string>());
-    if (file.is_relative()) file = options_.case_file.parent_path() / file;
-    if (!std::filesystem::exists(file)) {
-      throw UsageError("/start_from/file: " + file.string() + " does not exist");
-    }
-    return file;
-  }
 
   int wait_for(ServiceClient& client, JobId id) {
     ProgressDisplay display(streams_.err, streams_.err_is_terminal, "job " + std::to_string(id));

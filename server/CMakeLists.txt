@@ -26,6 +26,7 @@ add_library(liqdem_service STATIC
   EventLog.cpp
   ExclusiveFileLock.cpp
   ResultFolder.cpp
+  ResultSeriesJson.cpp
   http/ApiServer.cpp
   http/BearerToken.cpp
   http/JobJson.cpp
@@ -41,15 +42,9 @@ target_link_libraries(liqdem_service PUBLIC liqdem_core PkgConfig::HTTPLIB SQLit
                       CLI11::CLI11 Threads::Threads)
 liqdem_warnings(liqdem_service)
 
-# The executables need the core's validate_case/run_case; until core/scene/CaseRun.cpp exists
-# on this branch they cannot link, and the service is exercised through its tests alone.
-if(EXISTS ${PROJECT_SOURCE_DIR}/core/scene/CaseRun.cpp)
-  add_library(liqdem_core_runner STATIC CoreCaseRunner.cpp)
-  target_link_libraries(liqdem_core_runner PUBLIC liqdem_service liqdem_core)
-  liqdem_warnings(liqdem_core_runner)
-  add_executable(liqdemd liqdemd.cpp)
-  target_link_libraries(liqdemd PRIVATE liqdem_core_runner)
-  liqdem_warnings(liqdemd)
-else()
-  message(STATUS "liqdemd and liqdem wait for the core's run_case (core/scene/CaseRun.cpp)")
-endif()
+add_library(liqdem_core_runner STATIC CoreCaseRunner.cpp)
+target_link_libraries(liqdem_core_runner PUBLIC liqdem_service liqdem_core)
+liqdem_warnings(liqdem_core_runner)
+add_executable(liqdemd liqdemd.cpp)
+target_link_libraries(liqdemd PRIVATE liqdem_core_runner)
+liqdem_warnings(liqdemd)

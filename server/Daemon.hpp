@@ -8,6 +8,7 @@
 #include "server/DaemonConfig.hpp"
 #include "server/ExclusiveFileLock.hpp"
 #include "server/ResultFolder.hpp"
+#include "server/ResultSeriesJson.hpp"
 #include "server/http/ApiServer.hpp"
 #include "server/queue/JobQueue.hpp"
 #include "server/workers/WorkerPool.hpp"
@@ -18,7 +19,8 @@ class Daemon {
  public:
   // Serving once the constructor returns. Throws if the data folder is in use, the database
   // cannot be opened or the address cannot be bound.
-  Daemon(const DaemonConfig& config, CaseRunner& runner, SeriesReader series_reader = {});
+  Daemon(const DaemonConfig& config, CaseRunner& runner,
+         SeriesReader series_reader = read_result_series);
   ~Daemon();
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;

@@ -7,8 +7,7 @@
 
 namespace liqdem::service {
 
-int liqdemd_main(int argc, const char* const* argv, const CaseRunnerFactory& make_runner,
-                 SeriesReader series_reader) {
+int liqdemd_main(int argc, const char* const* argv, const CaseRunnerFactory& make_runner) {
   CLI::App app("liqdemd: the liqdem job daemon (HTTP API under /v1, SQLite job queue)");
   DaemonCommandLine command_line(app);
   DaemonConfig config;
@@ -33,7 +32,7 @@ int liqdemd_main(int argc, const char* const* argv, const CaseRunnerFactory& mak
 
   try {
     const auto runner = make_runner(config);
-    Daemon daemon(config, *runner, std::move(series_reader));
+    Daemon daemon(config, *runner);
     std::cout << "liqdemd listening on http://" << config.listen << ":" << daemon.port()
               << std::endl;
     int received = 0;

@@ -14,7 +14,6 @@ using CaseRunnerFactory = std::function<std::unique_ptr<CaseRunner>(const Daemon
 // Parses flags, starts the daemon, prints "liqdemd listening on http://HOST:PORT" on stdout,
 // serves until SIGTERM or SIGINT, then stops gracefully (running jobs queued again).
 // Returns 0 after a clean shutdown, 2 for bad flags or settings, 1 if the daemon cannot start.
-int liqdemd_main(int argc, const char* const* argv, const CaseRunnerFactory& make_runner,
-                 SeriesReader series_reader = {});
+int liqdemd_main(int argc, const char* const* argv, const CaseRunnerFactory& make_runner);
 
 }  // namespace liqdem::service

@@ -66,6 +66,7 @@ ApiServer::ApiServer(JobQueue& queue, WorkerPool& workers, const ResultFolder& r
       runner_(runner),
       series_reader_(std::move(series_reader)),
       settings_(std::move(settings)) {
+  if (!series_reader_) throw std::logic_error("ApiServer needs a SeriesReader");
   install_guards();
   install_routes();
 }
@@ -297,12 +298,6 @@ void ApiServer::series(const httplib::Request& request, httplib::Response& respo
   if (!job) return;
   if (!request.has_param("name")) {
     send_error(response, 400, "query parameter name is required (the series to read)");
-    return;
-  }
-  if (!series_reader_) {
-    send_error(response, 501,
-               "quick-look series need the core's result reader, which this liqdemd was built "
-               "without; download the HDF5 from /v1/jobs/{id}/result instead");
     return;
   }
   const auto file = result_file(*job, response);

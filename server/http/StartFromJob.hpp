@@ -1,7 +1,7 @@
 #pragma once
-// A submitted case may name an earlier job whose final state it starts from:
-// "start_from": {"job": 12}. The daemon accepts only that form; a file path would let a client
-// read any file the daemon can.
+// A submitted case may start from an earlier job's final state: "start_from": {"job": "12"}
+// (the core's case format; the core checks the form, the daemon resolves the id). The
+// daemon refuses {"result": path}: a path would let a client read any file the daemon can.
 #include <optional>
 #include <vector>
 
@@ -14,7 +14,7 @@ namespace liqdem::service {
 
 struct StartFromJob {
   std::optional<JobId> job;
-  std::vector<CaseError> errors;
+  std::vector<CaseError> errors;  // only what the core's validator cannot know
 };
 
 StartFromJob read_start_from_job(const nlohmann::json& case_json, JobQueue& queue);

@@ -176,20 +176,14 @@ TEST_F(Cli, LocalValidateReportsEveryErrorWithItsPath) {
   EXPECT_EQ(report.at("errors").at(1).at("path"), "/test/step_ms");
 }
 
-TEST_F(Cli, LocalRunWritesTheResultAndStartsFromAFileBesideTheCase) {
-  std::ofstream(folder_.path() / "packed.h5") << "packed state";
-  auto case_json = scripted_case(3, 1, "local");
-  case_json["start_from"] = {{"file", "packed.h5"}};
+TEST_F(Cli, LocalRunWritesTheResult) {
   const auto output = folder_.path() / "out.h5";
-  const auto run = liqdem({"run", write_case("shear.json", case_json), "-o", output.string()});
+  const auto run = liqdem({"run", write_case("case.json", scripted_case(3, 1, "local")), "-o",
+                           output.string()});
   EXPECT_EQ(run.exit_code, kExitOk) << run.err;
   EXPECT_NE(run.out.find("wrote " + output.string() + ": 3 steps"), std::string::npos) << run.out;
-  EXPECT_EQ(nlohmann::json::parse(read_text(output)).at("start_from"), "packed state");
-
-  case_json["start_from"] = {{"job", 1}};
-  const auto from_job = liqdem({"run", write_case("job.json", case_json)});
-  EXPECT_EQ(from_job.exit_code, kExitUsage);
-  EXPECT_NE(from_job.err.find("only when the case is submitted"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(read_text(output)).at("tag"), "local");
+  EXPECT_EQ(runner_.completed_runs("local"), 1);
 }
 
 TEST_F(Cli, LocalRunFailureAndInterruptExitOne) {

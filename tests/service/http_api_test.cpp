@@ -24,7 +24,7 @@ std::string read_text(const std::filesystem::path& file) {
 
 class HttpApi : public ::testing::Test {
  protected:
-  void start(DaemonConfig config, SeriesReader series_reader = {}) {
+  void start(DaemonConfig config, SeriesReader series_reader = read_result_series) {
     daemon_ = std::make_unique<Daemon>(config, runner_, std::move(series_reader));
     client_ = std::make_unique<httplib::Client>("127.0.0.1", daemon_->port());
     client_->set_read_timeout(5);
@@ -93,7 +93,7 @@ TEST_F(HttpApi, InvalidCaseGets400WithEveryErrorAndItsPath) {
   start(config_);
   const nlohmann::json invalid{
       {"test", {{"steps", 0}, {"step_ms", 5000}, {"colour", "red"}}},
-      {"start_from", {{"file", "/etc/passwd"}}}};
+      {"start_from", {{"result", "/etc/passwd"}}}};
   const auto response = post_json(*client_, "/v1/jobs", invalid);
   ASSERT_EQ(response.status, 400);
   std::set<std::string> paths;
@@ -102,7 +102,7 @@ TEST_F(HttpApi, InvalidCaseGets400WithEveryErrorAndItsPath) {
     EXPECT_FALSE(error.at("message").get<std::string>().empty());
   }
   EXPECT_EQ(paths, (std::set<std::string>{"/test/steps", "/test/step_ms", "/test/colour",
-                                          "/start_from/file", "/start_from/job"}));
+                                          "/start_from/result"}));
   EXPECT_EQ(get_json(*client_, "/v1/jobs").body.at("total"), 0) << "nothing was queued";
 }
 
@@ -118,11 +118,11 @@ TEST_F(HttpApi, BodyThatIsNotAJsonObjectGets400) {
 TEST_F(HttpApi, StartFromAnUnknownJobGets400) {
   start(config_);
   auto case_json = scripted_case(1, 1);
-  case_json["start_from"] = {{"job", 41}};
+  case_json["start_from"] = {{"job", "41"}};
   const auto response = post_json(*client_, "/v1/jobs", case_json);
   ASSERT_EQ(response.status, 400);
   EXPECT_EQ(response.body.at("errors").at(0).at("path"), "/start_from/job");
-  EXPECT_EQ(response.body.at("errors").at(0).at("message"), "no job 41");
+  EXPECT_EQ(response.body.at("errors").at(0).at("message"), "no job \"41\"");
 }
 
 TEST_F(HttpApi, OversizeBodiesGet413AndTheDaemonKeepsServing) {
@@ -236,15 +236,6 @@ TEST_F(HttpApi, ResultDownloadCannotReachFilesOutsideTheDataFolder) {
   EXPECT_EQ(response->body.find("not for download"), std::string::npos);
 }
 
-TEST_F(HttpApi, SeriesWithoutAReaderGets501) {
-  start(config_);
-  const auto id = submit_ok(*client_, scripted_case(1, 1));
-  ASSERT_EQ(finished_job(id).at("state"), "succeeded");
-  const auto response = get_json(*client_, "/v1/jobs/" + std::to_string(id) + "/series?name=ru");
-  EXPECT_EQ(response.status, 501);
-  EXPECT_NE(response.body.at("error").get<std::string>().find("result reader"), std::string::npos);
-}
-
 TEST_F(HttpApi, SeriesAreReadFromTheResultFileByTheReader) {
   // The reader stands in for the core's: it answers "steps" from the scripted result file.
   start(config_, [](const std::filesystem::path& file, const std::string& name) {
@@ -260,6 +251,8 @@ TEST_F(HttpApi, SeriesAreReadFromTheResultFileByTheReader) {
   EXPECT_EQ(series.body.at("values"), nlohmann::json::array({3}));
   EXPECT_EQ(get_json(*client_, base + "?name=ru").status, 404);
   EXPECT_EQ(get_json(*client_, base).status, 400);
+  const auto queued = submit_ok(*client_, scripted_case(300, 10));
+  EXPECT_EQ(get_json(*client_, "/v1/jobs/" + std::to_string(queued) + "/series?name=steps").status, 409);
 }
 
 TEST_F(HttpApi, HealthReportsWorkersAndCounts) {

@@ -33,7 +33,11 @@ std::set<std::pair<std::string, std::string>> documented_operations(const nlohma
 class OpenApi : public ::testing::Test {
  protected:
   void SetUp() override {
-    daemon_ = std::make_unique<Daemon>(loopback_config(folder_.path() / "data", 1), runner_);
+    // The scripted results are not HDF5; a stand-in reader answers every series name.
+    daemon_ = std::make_unique<Daemon>(loopback_config(folder_.path() / "data", 1), runner_,
+                                       [](const std::filesystem::path&, const std::string& name) {
+                                         return nlohmann::json{{"name", name}};
+                                       });
     client_ = std::make_unique<httplib::Client>("127.0.0.1", daemon_->port());
     document_ = nlohmann::json::parse(openapi_document());
   }

@@ -104,7 +104,7 @@ TEST_F(Workers, AChainedJobWaitsAndStartsFromTheEarlierJobsResult) {
   start(2);
   const auto packing = submit_ok(*client_, scripted_case(30, 10, "packing"));
   auto shear_case = scripted_case(2, 1, "shear");
-  shear_case["start_from"] = {{"job", packing}};
+  shear_case["start_from"] = {{"job", std::to_string(packing)}};
   const auto shear = submit_ok(*client_, shear_case);
   ASSERT_TRUE(wait_for_state(packing, "running"));
   // Two workers, one idle: the shear job still waits for the packing job.
@@ -125,7 +125,7 @@ TEST_F(Workers, AChainedJobFailsWithTheReasonWhenItsStartFails) {
   packing_case["test"]["fail_at_step"] = 2;
   const auto packing = submit_ok(*client_, packing_case);
   auto shear_case = scripted_case(1, 1, "shear");
-  shear_case["start_from"] = {{"job", packing}};
+  shear_case["start_from"] = {{"job", std::to_string(packing)}};
   const auto shear = submit_ok(*client_, shear_case);
   ASSERT_TRUE(wait_for_state(shear, "failed"));
   EXPECT_EQ(job(shear).at("error"), "starts from job " + std::to_string(packing) + ", which failed");

@@ -1,0 +1,15 @@
+#pragma once
+// The quick-look series of GET /v1/jobs/{id}/series: one series or cell series of a result
+// file (layout in docs/results.md) as JSON, read with the core's ResultReader.
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace liqdem::service {
+
+// name is looked up under /series first, then under /cells. Throws std::invalid_argument
+// listing the names the file holds when it holds neither.
+nlohmann::json read_result_series(const std::filesystem::path& result_file, const std::string& name);
+
+}  // namespace liqdem::service
