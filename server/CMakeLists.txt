@@ -1,5 +1,4 @@
-# The daemon. Everything but main() is in liqdem_service, which tests link too; liqdemd adds
-# the core's CaseRunner.
+# The daemon. Everything but main() is in liqdem_service, which tests link too.
 find_package(Threads REQUIRED)
 
 # server/openapi.json is compiled in, so the daemon serves the document it was built with.
@@ -20,6 +19,7 @@ std::string_view openapi_document() {
 ]=])
 
 add_library(liqdem_service STATIC
+  CoreCaseRunner.cpp
   Daemon.cpp
   DaemonConfig.cpp
   DaemonMain.cpp
@@ -42,9 +42,6 @@ target_link_libraries(liqdem_service PUBLIC liqdem_core PkgConfig::HTTPLIB SQLit
                       CLI11::CLI11 Threads::Threads)
 liqdem_warnings(liqdem_service)
 
-add_library(liqdem_core_runner STATIC CoreCaseRunner.cpp)
-target_link_libraries(liqdem_core_runner PUBLIC liqdem_service liqdem_core)
-liqdem_warnings(liqdem_core_runner)
 add_executable(liqdemd liqdemd.cpp)
-target_link_libraries(liqdemd PRIVATE liqdem_core_runner)
+target_link_libraries(liqdemd PRIVATE liqdem_service)
 liqdem_warnings(liqdemd)

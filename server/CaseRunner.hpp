@@ -1,6 +1,6 @@
 #pragma once
 // What the service needs from the core: check a case and run it. The daemon and the CLI take
-// this interface so they can be built and tested before the core's run_case exists;
+// this interface so their tests can put a scripted stand-in in place of the simulation;
 // CoreCaseRunner is the production implementation. Both calls may come from several threads
 // at once.
 #include <filesystem>
