@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/ProgressDisplay.hpp"
+#include "core/output/FigurePlotter.hpp"
 #include "cli/ServiceClient.hpp"
 
 namespace liqdem::cli {
@@ -33,6 +34,7 @@ struct Options {
   double interval = 0.5;
   JobId id = 0;
   std::optional<std::string> state;
+  std::string figure_format = "png";
   int limit = 50;
   int offset = 0;
   int threads = 0;
@@ -98,8 +100,8 @@ std::string job_outcome(const nlohmann::json& job) {
 
 class Commands {
  public:
-  Commands(const Options& options, const LocalCommands& local, const CliStreams& streams)
-      : options_(options), local_(local), streams_(streams) {}
+  Commands(const Options& options, service::CaseRunner& runner, const CliStreams& streams)
+      : options_(options), runner_(runner), streams_(streams) {}
 
   int submit() {
     const auto case_json = read_case(options_.case_file);
@@ -181,7 +183,7 @@ class Commands {
 
   int validate() {
     const auto case_json = read_case(options_.case_file);
-    const auto errors = runner().validate(case_json);
+    const auto errors = runner_.validate(case_json);
     if (options_.json) {
       streams_.out << nlohmann::json{{"valid", errors.empty()}, {"errors", case_errors_json(errors)}}.dump()
                    << '\n';
@@ -195,7 +197,7 @@ class Commands {
 
   int run() {
     const auto case_json = read_case(options_.case_file);
-    if (const auto errors = runner().validate(case_json); !errors.empty()) {
+    if (const auto errors = runner_.validate(case_json); !errors.empty()) {
       print_case_errors(streams_.err, options_.case_file.string(), case_errors_json(errors));
       return kExitUsage;
     }
@@ -213,7 +215,7 @@ class Commands {
     };
     RunSummary summary;
     try {
-      summary = runner().run(case_json, run_options);
+      summary = runner_.run(case_json, run_options);
     } catch (const RunCancelled&) {
       display.finish();
       streams_.err << "run cancelled\n";
@@ -246,14 +248,11 @@ class Commands {
   }
 
   int plot() {
-    if (!local_.plot) {
-      throw UsageError(
-          "plot: this liqdem was built without the core's result plots (liqdem::plot_result)");
-    }
     const auto output = options_.output.empty()
                             ? std::filesystem::path(options_.result_file.stem().string() + "-plots")
                             : options_.output;
-    const auto files = local_.plot(options_.result_file, output);
+    const auto files =
+        plot_result(options_.result_file, output, parse_figure_format(options_.figure_format));
     if (options_.json) {
       auto list = nlohmann::json::array();
       for (const auto& file : files) list.push_back(file.string());
@@ -266,11 +265,6 @@ class Commands {
 
  private:
   ServiceClient connect() const { return ServiceClient(options_.server, options_.token); }
-
-  service::CaseRunner& runner() const {
-    if (!local_.runner) throw UsageError("this liqdem was built without the core's case runner");
-    return *local_.runner;
-  }
 
   bool interrupted() const { return streams_.interrupted && *streams_.interrupted; }
 
@@ -303,13 +297,13 @@ class Commands {
   }
 
   const Options& options_;
-  const LocalCommands& local_;
+  service::CaseRunner& runner_;
   const CliStreams& streams_;
 };
 
 }  // namespace
 
-int liqdem_main(int argc, const char* const* argv, const LocalCommands& local,
+int liqdem_main(int argc, const char* const* argv, service::CaseRunner& runner,
                 const CliStreams& streams) {
   Options options;
   CLI::App app("liqdem: grain-scale liquefaction simulator; runs cases locally or on liqdemd");
@@ -352,9 +346,12 @@ int liqdem_main(int argc, const char* const* argv, const LocalCommands& local,
   run->add_option("--threads", options.threads, "threads (0: all)")->check(CLI::NonNegativeNumber);
   auto* validate = app.add_subcommand("validate", "check a case; list every error with its path");
   validate->add_option("CASE", options.case_file, "case JSON file")->required()->check(CLI::ExistingFile);
-  auto* plot = app.add_subcommand("plot", "plot a result file");
+  auto* plot = app.add_subcommand("plot", "draw the paper's figures from a result file (gnuplot)");
   plot->add_option("RESULT", options.result_file, "HDF5 result file")->required()->check(CLI::ExistingFile);
   plot->add_option("-o,--output", options.output, "folder for the plots (default RESULT-stem-plots)");
+  plot->add_option("--format", options.figure_format, "picture format")
+      ->check(CLI::IsMember({"png", "svg"}))
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -362,7 +359,7 @@ int liqdem_main(int argc, const char* const* argv, const LocalCommands& local,
     return app.exit(error, streams.out, streams.err) == 0 ? kExitOk : kExitUsage;
   }
 
-  Commands commands(options, local, streams);
+  Commands commands(options, runner, streams);
   try {
     if (submit->parsed()) return commands.submit();
     if (list->parsed()) return commands.list();

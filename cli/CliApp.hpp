@@ -1,25 +1,13 @@
 #pragma once
 // The `liqdem` command line: talks to liqdemd (submit, list, status, wait, fetch, cancel) and
-// runs cases locally with the core (run, validate, plot). The executable supplies the core's
-// functions; tests supply stand-ins and capture the output.
+// works locally with the core (run, validate, plot). The executable passes the core's
+// CaseRunner; tests pass a scripted stand-in and capture the output.
 #include <atomic>
-#include <filesystem>
-#include <functional>
 #include <ostream>
-#include <vector>
 
 #include "server/CaseRunner.hpp"
 
 namespace liqdem::cli {
-
-// Writes the plots of a result file into output_dir; returns the files written.
-using PlotFunction = std::function<std::vector<std::filesystem::path>(
-    const std::filesystem::path& result_file, const std::filesystem::path& output_dir)>;
-
-struct LocalCommands {
-  service::CaseRunner* runner = nullptr;  // for run and validate
-  PlotFunction plot;                      // empty: this build cannot plot
-};
 
 struct CliStreams {
   std::ostream& out;  // results (human text or --json)
@@ -37,7 +25,8 @@ enum ExitCode : int {
   kExitInterrupted = 130  // Ctrl-C
 };
 
-int liqdem_main(int argc, const char* const* argv, const LocalCommands& local,
+// runner serves run and validate.
+int liqdem_main(int argc, const char* const* argv, service::CaseRunner& runner,
                 const CliStreams& streams);
 
 }  // namespace liqdem::cli

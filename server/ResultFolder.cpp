@@ -2,35 +2,51 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace liqdem::service {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// <id>.h5, <id>.xmf, ...: every file of a run is named by its job id.
+std::vector<fs::path> files_of(const fs::path& folder, JobId id) {
+  std::vector<fs::path> files;
+  const auto stem = std::to_string(id);
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.path().stem() == stem) files.push_back(entry.path());
+  }
+  return files;
+}
+
+}  // namespace
+
 ResultFolder::ResultFolder(const fs::path& data_dir) {
-  const auto folder = data_dir / "results";
-  fs::create_directories(folder);
-  folder_ = fs::canonical(folder);
+  fs::create_directories(data_dir / "results" / "running");
+  folder_ = fs::canonical(data_dir / "results");
+  running_ = folder_ / "running";
 }
 
 fs::path ResultFolder::final_file(JobId id) const { return folder_ / (std::to_string(id) + ".h5"); }
 
-fs::path ResultFolder::partial_file(JobId id) const {
-  return folder_ / (std::to_string(id) + ".h5.partial");
+fs::path ResultFolder::running_file(JobId id) const {
+  return running_ / (std::to_string(id) + ".h5");
 }
 
 void ResultFolder::publish(JobId id) const {
-  const auto partial = partial_file(id);
-  if (!fs::exists(partial)) {
+  if (!fs::exists(running_file(id))) {
     throw std::runtime_error("the run of job " + std::to_string(id) + " wrote no result file " +
-                             partial.string());
+                             running_file(id).string());
   }
-  fs::rename(partial, final_file(id));
+  for (const auto& file : files_of(running_, id)) fs::rename(file, folder_ / file.filename());
 }
 
-void ResultFolder::discard_partial(JobId id) const {
-  std::error_code ignored;
-  fs::remove(partial_file(id), ignored);
+void ResultFolder::discard_running(JobId id) const {
+  for (const auto& file : files_of(running_, id)) {
+    std::error_code ignored;
+    fs::remove(file, ignored);
+  }
 }
 
 std::optional<fs::path> ResultFolder::existing_result(JobId id) const {

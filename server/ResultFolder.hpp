@@ -1,6 +1,8 @@
 #pragma once
-// Where job results live: <data>/results/<id>.h5. A run writes <id>.h5.partial and the file is
-// renamed on success, so a crash never leaves a half-written file that looks finished.
+// Where job results live: <data>/results/<id>.h5 (and whatever the core writes beside it, such
+// as <id>.xmf). A run writes into <data>/results/running/ and its files move up on success, so
+// a crash never leaves a half-written file where finished results are, and the names the
+// files use for each other (the XDMF names its HDF5) stay right.
 #include <filesystem>
 #include <optional>
 
@@ -10,20 +12,22 @@ namespace liqdem::service {
 
 class ResultFolder {
  public:
-  // Creates <data_dir>/results if needed.
+  // Creates <data_dir>/results/running if needed.
   explicit ResultFolder(const std::filesystem::path& data_dir);
 
-  std::filesystem::path partial_file(JobId id) const;
-  // Renames the partial file of a finished run into place; throws if the run wrote none.
+  std::filesystem::path running_file(JobId id) const;
+  // Moves the files of a finished run into place; throws if the run wrote no result file.
   void publish(JobId id) const;
-  void discard_partial(JobId id) const;
+  // Removes what an unfinished run wrote.
+  void discard_running(JobId id) const;
   // The result of a job if it exists, with symlinks resolved. Throws std::runtime_error if it
   // resolves outside the results folder, so a planted link cannot serve other files.
   std::optional<std::filesystem::path> existing_result(JobId id) const;
 
  private:
   std::filesystem::path final_file(JobId id) const;
-  std::filesystem::path folder_;  // canonical
+  std::filesystem::path folder_;   // canonical
+  std::filesystem::path running_;  // folder_/running
 };
 
 }  // namespace liqdem::service

@@ -86,9 +86,10 @@ void WorkerPool::work() {
   }
 }
 
-RunOptions WorkerPool::options_for(const ClaimedJob& job, std::atomic<bool>& cancel) {
+RunOptions WorkerPool::options_for(const ClaimedJob& job, std::atomic<bool>& cancel,
+                                   RunProgress& latest) {
   RunOptions options;
-  options.result_file = results_.partial_file(job.id);
+  options.result_file = results_.running_file(job.id);
   options.cancel = &cancel;
   options.threads = settings_.threads_per_job;
   if (job.depends_on) {
@@ -100,11 +101,12 @@ RunOptions WorkerPool::options_for(const ClaimedJob& job, std::atomic<bool>& can
     }
     options.start_from = *from;
   }
-  auto last_report = std::make_shared<Clock::time_point>();
-  options.on_progress = [this, id = job.id, &cancel, last_report](const RunProgress& progress) {
+  options.on_progress = [this, id = job.id, &cancel, &latest,
+                         last_report = Clock::time_point()](const RunProgress& progress) mutable {
+    latest = progress;
     const auto now = Clock::now();
-    if (now - *last_report < kProgressInterval) return;
-    *last_report = now;
+    if (now - last_report < kProgressInterval) return;
+    last_report = now;
     try {
       if (queue_.report_progress(id, progress)) cancel = true;
     } catch (const std::exception& error) {
@@ -138,12 +140,15 @@ void WorkerPool::run_claimed(const ClaimedJob& job) {
             std::to_string(job.attempts) + ")");
   try {
     if (cancel) throw RunCancelled();
-    const auto summary = runner_.run(job.case_json, options_for(job, cancel));
+    RunProgress latest;
+    const auto summary = runner_.run(job.case_json, options_for(job, cancel, latest));
+    // The last progress report may have fallen between two writes; record where the run ended.
+    queue_.report_progress(job.id, latest);
     results_.publish(job.id);
     queue_.finish_succeeded(job.id, summary);
     log_event("job " + std::to_string(job.id) + ": succeeded");
   } catch (const RunCancelled&) {
-    results_.discard_partial(job.id);
+    results_.discard_running(job.id);
     if (queue_.cancel_requested(job.id)) {
       queue_.finish_cancelled(job.id);
       log_event("job " + std::to_string(job.id) + ": cancelled");
@@ -152,7 +157,7 @@ void WorkerPool::run_claimed(const ClaimedJob& job) {
       log_event("job " + std::to_string(job.id) + ": interrupted by shutdown, queued again");
     }
   } catch (const std::exception& error) {
-    results_.discard_partial(job.id);
+    results_.discard_running(job.id);
     queue_.finish_failed(job.id, error.what());
     log_event("job " + std::to_string(job.id) + ": failed: " + error.what());
   }

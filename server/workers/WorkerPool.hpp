@@ -41,7 +41,8 @@ class WorkerPool {
  private:
   void work();
   void run_claimed(const ClaimedJob& job);
-  RunOptions options_for(const ClaimedJob& job, std::atomic<bool>& cancel);
+  // latest receives every progress report, written or not.
+  RunOptions options_for(const ClaimedJob& job, std::atomic<bool>& cancel, RunProgress& latest);
 
   JobQueue& queue_;
   CaseRunner& runner_;

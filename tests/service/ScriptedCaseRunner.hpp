@@ -6,7 +6,8 @@
 //   fail_at_step  int >= 1              throw std::runtime_error when reaching that step
 //   tag           string                name under which runs are counted
 // Each step reports progress; cancel is checked every slice; the result file is a small JSON
-// text with the tag, the steps and the text of the start_from file (if any).
+// text with the tag, the steps and the text of the start_from file (if any). Like the core's
+// XDMF index, a file <stem>.xmf beside it names the result file.
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -98,6 +99,8 @@ class ScriptedCaseRunner final : public CaseRunner {
       result["start_from"] = text.str();
     }
     std::ofstream(options.result_file) << result.dump();
+    auto index = options.result_file;
+    std::ofstream(index.replace_extension(".xmf")) << options.result_file.filename().string();
     RunSummary summary;
     summary.steps = steps;
     summary.wall_seconds =

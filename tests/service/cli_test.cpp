@@ -45,7 +45,7 @@ class Cli : public ::testing::Test {
     for (const auto& arg : args) argv.push_back(arg.c_str());
     std::ostringstream out, err;
     const CliStreams streams{out, err, terminal, &interrupted_};
-    const int code = liqdem_main(static_cast<int>(argv.size()), argv.data(), local_, streams);
+    const int code = liqdem_main(static_cast<int>(argv.size()), argv.data(), runner_, streams);
     return {code, out.str(), err.str()};
   }
   CliRun remote(std::vector<std::string> args, bool terminal = false) {
@@ -63,7 +63,6 @@ class Cli : public ::testing::Test {
   std::unique_ptr<service::Daemon> daemon_;
   std::string server_;
   std::atomic<bool> interrupted_{false};
-  LocalCommands local_{&runner_, {}};
 };
 
 TEST_F(Cli, SubmitWaitStatusListAndFetch) {
@@ -199,19 +198,13 @@ TEST_F(Cli, LocalRunFailureAndInterruptExitOne) {
   EXPECT_NE(cancelled.err.find("run cancelled"), std::string::npos);
 }
 
-TEST_F(Cli, PlotCallsThePlotFunctionOrSaysTheBuildHasNone) {
-  const auto result = folder_.path() / "run.h5";
-  std::ofstream(result) << "result";
-  const auto without = liqdem({"plot", result.string()});
-  EXPECT_EQ(without.exit_code, kExitUsage);
-  EXPECT_NE(without.err.find("built without the core's result plots"), std::string::npos);
-
-  local_.plot = [](const std::filesystem::path& file, const std::filesystem::path& dir) {
-    return std::vector<std::filesystem::path>{dir / (file.stem().string() + "-fig5.png")};
-  };
-  const auto with = liqdem({"plot", result.string()});
-  EXPECT_EQ(with.exit_code, kExitOk);
-  EXPECT_EQ(with.out, "wrote run-plots/run-fig5.png\n");
+TEST_F(Cli, PlotOfAFileThatIsNotAResultExitsOneWithTheReason) {
+  const auto not_a_result = folder_.path() / "run.h5";
+  std::ofstream(not_a_result) << "not HDF5";
+  const auto plotted = liqdem({"plot", not_a_result.string(), "-o", (folder_.path() / "plots").string()});
+  EXPECT_EQ(plotted.exit_code, kExitJobFailed);
+  EXPECT_NE(plotted.err.find("run.h5"), std::string::npos) << plotted.err;
+  EXPECT_EQ(liqdem({"plot", not_a_result.string(), "--format", "gif"}).exit_code, kExitUsage);
 }
 
 TEST(ProgressDisplay, DurationsAndBars) {

@@ -1,6 +1,6 @@
 // The daemon and the CLI with the real core (CoreCaseRunner) on tiny cases: what the daemon
-// produces equals a local `liqdem run` of the same case, and a shear job chained to a packing
-// job equals the same chain run locally.
+// produces equals a local `liqdem run` of the same case, and a job chained to a packing job
+// equals the same chain run locally.
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -79,7 +79,7 @@ class CoreEndToEnd : public ::testing::Test {
     const char* argv[] = {"liqdem", "run", case_file.c_str(), "-o", out.c_str(), "--threads", "1"};
     std::ostringstream stdout_text, stderr_text;
     const cli::CliStreams streams{stdout_text, stderr_text, false, nullptr};
-    const int code = cli::liqdem_main(7, argv, cli::LocalCommands{&runner_, {}}, streams);
+    const int code = cli::liqdem_main(7, argv, runner_, streams);
     EXPECT_EQ(code, cli::kExitOk) << stderr_text.str();
     return code;
   }
@@ -101,7 +101,7 @@ class CoreEndToEnd : public ::testing::Test {
     const char* argv[] = {"liqdem", "--server", server.c_str(), "fetch", id_text.c_str(), "-o", out.c_str()};
     std::ostringstream stdout_text, stderr_text;
     const cli::CliStreams streams{stdout_text, stderr_text, false, nullptr};
-    EXPECT_EQ(cli::liqdem_main(7, argv, cli::LocalCommands{}, streams), cli::kExitOk)
+    EXPECT_EQ(cli::liqdem_main(7, argv, runner_, streams), cli::kExitOk)
         << stderr_text.str();
     return file;
   }
@@ -132,38 +132,55 @@ TEST_F(CoreEndToEnd, FetchedResultEqualsALocalRunOfTheSameCase) {
   EXPECT_EQ(series.body.at("kind"), "series");
   EXPECT_EQ(series.body.at("time").get<std::vector<double>>(),
             ResultReader(local).series(ResultReader(local).series_names().front()).time);
+
+  // `liqdem plot` draws the fetched file's figures (which ones is the core's choice).
+  const auto plots = folder_.path() / "plots";
+  const std::string result_arg = fetched.string(), plots_arg = plots.string();
+  const char* argv[] = {"liqdem", "--json", "plot", result_arg.c_str(), "-o", plots_arg.c_str()};
+  std::ostringstream stdout_text, stderr_text;
+  const cli::CliStreams streams{stdout_text, stderr_text, false, nullptr};
+  ASSERT_EQ(cli::liqdem_main(6, argv, runner_, streams), cli::kExitOk) << stderr_text.str();
+  const auto files = nlohmann::json::parse(stdout_text.str()).at("files");
+  EXPECT_FALSE(files.empty());
+  for (const auto& file : files) {
+    EXPECT_GT(std::filesystem::file_size(file.get<std::string>()), 0u) << file;
+  }
 }
 
-TEST_F(CoreEndToEnd, ShearChainedToAPackingJobEqualsTheLocalChain) {
+TEST_F(CoreEndToEnd, AJobChainedToAPackingJobEqualsTheLocalChain) {
   const auto packing = submit_ok(*client_, tiny_case("packing_tiny"));
-  auto shear = tiny_case("shear_tiny");
-  shear["start_from"] = {{"job", std::to_string(packing)}};
-  const auto sheared = submit_ok(*client_, shear);
-  const auto job = wait_finished(sheared);
+  auto hold = tiny_case("hold_tiny");
+  hold["start_from"] = {{"job", std::to_string(packing)}};
+  const auto held = submit_ok(*client_, hold);
+  const auto job = wait_finished(held);
   ASSERT_EQ(job.at("state"), "succeeded") << job.dump();
   EXPECT_EQ(job.at("depends_on"), packing);
 
   const auto local_packing = folder_.path() / "packing_local.h5";
   ASSERT_EQ(local_run(write_case("packing.json", tiny_case("packing_tiny")), local_packing), cli::kExitOk);
-  auto local_shear_case = tiny_case("shear_tiny");
-  local_shear_case["start_from"] = {{"result", local_packing.string()}};
-  const auto local_shear = folder_.path() / "shear_local.h5";
-  ASSERT_EQ(local_run(write_case("shear.json", local_shear_case), local_shear), cli::kExitOk);
-  expect_same_simulation(fetch(sheared), local_shear);
+  auto local_hold_case = tiny_case("hold_tiny");
+  local_hold_case["start_from"] = {{"result", local_packing.string()}};
+  const auto local_hold = folder_.path() / "hold_local.h5";
+  ASSERT_EQ(local_run(write_case("hold.json", local_hold_case), local_hold), cli::kExitOk);
+  expect_same_simulation(fetch(held), local_hold);
+  EXPECT_EQ(ResultReader(local_hold).final_state().particles.size(), 72u)
+      << "the chained run continued packing_tiny's 72 elements";
 }
 
 TEST_F(CoreEndToEnd, TheCoreValidatorsErrorsComeBackWithTheirPaths) {
   auto invalid = tiny_case("packing_tiny");
-  invalid["scene"]["particles"]["radius"]["median"] = -1;
   invalid["stages"][0]["end"]["time"] = "soon";
   invalid["start_from"] = {{"result", "/etc/passwd"}};
   const auto response = post_json(*client_, "/v1/jobs", invalid);
   ASSERT_EQ(response.status, 400);
   std::set<std::string> paths;
   for (const auto& error : response.body.at("errors")) paths.insert(error.at("path"));
-  EXPECT_TRUE(paths.count("/scene/particles/radius/median")) << response.body.dump(2);
-  EXPECT_TRUE(paths.count("/stages/0/end/time")) << response.body.dump(2);
-  EXPECT_TRUE(paths.count("/start_from/result")) << response.body.dump(2);
+  // The daemon's own refusal and the core's errors (a lattice cannot go with start_from; a
+  // time must be a number), all in one answer.
+  EXPECT_EQ(paths.count("/start_from/result"), 1u) << response.body.dump(2);
+  EXPECT_EQ(paths.count("/scene/particles/lattice"), 1u) << response.body.dump(2);
+  EXPECT_EQ(paths.count("/stages/0/end/time"), 1u) << response.body.dump(2);
+  EXPECT_EQ(get_json(*client_, "/v1/jobs").body.at("total"), 0);
 }
 
 }  // namespace

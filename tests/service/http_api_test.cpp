@@ -76,6 +76,7 @@ TEST_F(HttpApi, SubmitPollAndFetchAResult) {
   EXPECT_TRUE(saw_partial_progress);
   ASSERT_EQ(job.at("state"), "succeeded") << job.dump();
   EXPECT_EQ(job.at("progress"), 1.0);
+  EXPECT_DOUBLE_EQ(job.at("simulated_time").get<double>(), 0.04) << "where the run ended";
   EXPECT_EQ(job.at("summary").at("steps"), 40);
   EXPECT_EQ(job.at("attempts"), 1);
   EXPECT_EQ(job.at("result_url"), "/v1/jobs/" + std::to_string(id) + "/result");
@@ -87,6 +88,10 @@ TEST_F(HttpApi, SubmitPollAndFetchAResult) {
   EXPECT_EQ(result->body,
             read_text(config_.data_dir / "results" / (std::to_string(id) + ".h5")));
   EXPECT_EQ(nlohmann::json::parse(result->body).at("tag"), "fetch");
+  // The run's files moved out of results/running together, still naming each other.
+  EXPECT_EQ(read_text(config_.data_dir / "results" / (std::to_string(id) + ".xmf")),
+            std::to_string(id) + ".h5");
+  EXPECT_TRUE(std::filesystem::is_empty(config_.data_dir / "results" / "running"));
 }
 
 TEST_F(HttpApi, InvalidCaseGets400WithEveryErrorAndItsPath) {

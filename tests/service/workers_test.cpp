@@ -86,8 +86,9 @@ TEST_F(Workers, CancelOfARunningJobStopsItWithinOneSecond) {
   EXPECT_LT(took, 1.0);
   EXPECT_EQ(runner_.completed_runs("long"), 0);
   EXPECT_EQ(get_json(*client_, "/v1/jobs/" + std::to_string(id) + "/result").status, 409);
-  EXPECT_FALSE(std::filesystem::exists(config_.data_dir / "results" /
-                                       (std::to_string(id) + ".h5.partial")));
+  EXPECT_FALSE(std::filesystem::exists(config_.data_dir / "results" / "running" /
+                                       (std::to_string(id) + ".h5")))
+      << "a cancelled run leaves nothing behind";
 }
 
 TEST_F(Workers, AFailingRunEndsFailedWithItsMessage) {
