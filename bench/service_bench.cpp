@@ -84,6 +84,7 @@ struct PollReport {
 [[noreturn]] void poll_status(int port, double rate_hz, int stop_fd, int report_fd) {
   httplib::Client client("127.0.0.1", port);
   client.set_keep_alive(true);
+  client.set_tcp_nodelay(true);
   std::vector<double> latencies_ms;
   std::size_t errors = 0;
   const auto period = std::chrono::duration<double>(1.0 / rate_hz);
@@ -126,6 +127,7 @@ int main(int argc, char** argv) {
 
   httplib::Client client("127.0.0.1", daemon.port);
   client.set_keep_alive(true);
+  client.set_tcp_nodelay(true);
   const std::string tiny_case = R"({"name": "tiny"})";
   std::size_t submit_errors = 0;
   const auto submit = [&] {

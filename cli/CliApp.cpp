@@ -10,6 +10,7 @@
 
 #include "cli/ProgressDisplay.hpp"
 #include "core/output/FigurePlotter.hpp"
+#include "server/queue/Job.hpp"
 #include "cli/ServiceClient.hpp"
 
 namespace liqdem::cli {
@@ -78,8 +79,8 @@ ProgressSnapshot snapshot_of(const nlohmann::json& job) {
   return snapshot;
 }
 
-bool is_finished(const std::string& state) {
-  return state == "succeeded" || state == "failed" || state == "cancelled";
+bool is_finished(const nlohmann::json& job) {
+  return service::is_finished(service::parse_job_state(job.at("state").get<std::string>()));
 }
 
 std::string job_outcome(const nlohmann::json& job) {
@@ -144,7 +145,7 @@ class Commands {
     const auto job = connect().job(options_.id);
     if (options_.json) {
       streams_.out << job.dump() << '\n';
-    } else if (is_finished(job.at("state"))) {
+    } else if (is_finished(job)) {
       streams_.out << job_outcome(job) << '\n';
     } else {
       streams_.out << describe("job " + std::to_string(options_.id), snapshot_of(job)) << '\n';
@@ -274,7 +275,7 @@ class Commands {
     while (true) {
       const auto job = client.job(id);
       if (!options_.json) display.update(snapshot_of(job));
-      if (is_finished(job.at("state"))) {
+      if (is_finished(job)) {
         display.finish();
         if (options_.json) {
           streams_.out << job.dump() << '\n';

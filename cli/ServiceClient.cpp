@@ -31,36 +31,37 @@ ServiceClient::ServiceClient(const std::string& base_url, const std::string& tok
     : base_url_(with_scheme(base_url)), client_(base_url_) {
   if (!client_.is_valid()) throw std::invalid_argument("not a server address: " + base_url);
   client_.set_connection_timeout(3);
+  client_.set_tcp_nodelay(true);  // requests go out whole at once, not after a delayed ACK
   client_.set_read_timeout(30);
   if (!token.empty()) client_.set_bearer_token_auth(token);
 }
 
-nlohmann::json ServiceClient::answer(const httplib::Result& result, int expected_class) {
+nlohmann::json ServiceClient::answer(const httplib::Result& result) {
   if (!result) {
     throw ServiceUnreachable("cannot reach liqdemd at " + base_url_ + ": " +
                              httplib::to_string(result.error()));
   }
   auto body = parsed_or_text(result->body);
-  if (result->status / 100 != expected_class) throw ServiceRefused(result->status, std::move(body));
+  if (result->status / 100 != 2) throw ServiceRefused(result->status, std::move(body));
   return body;
 }
 
 nlohmann::json ServiceClient::submit(const nlohmann::json& case_json) {
-  return answer(client_.Post("/v1/jobs", case_json.dump(), "application/json"), 2);
+  return answer(client_.Post("/v1/jobs", case_json.dump(), "application/json"));
 }
 
 nlohmann::json ServiceClient::job(JobId id) {
-  return answer(client_.Get(("/v1/jobs/" + std::to_string(id)).c_str()), 2);
+  return answer(client_.Get(("/v1/jobs/" + std::to_string(id)).c_str()));
 }
 
 nlohmann::json ServiceClient::list(const std::optional<std::string>& state, int limit, int offset) {
   httplib::Params params{{"limit", std::to_string(limit)}, {"offset", std::to_string(offset)}};
   if (state) params.emplace("state", *state);
-  return answer(client_.Get("/v1/jobs", params, httplib::Headers{}), 2);
+  return answer(client_.Get("/v1/jobs", params, httplib::Headers{}));
 }
 
 nlohmann::json ServiceClient::cancel(JobId id) {
-  return answer(client_.Post(("/v1/jobs/" + std::to_string(id) + "/cancel").c_str()), 2);
+  return answer(client_.Post(("/v1/jobs/" + std::to_string(id) + "/cancel").c_str()));
 }
 
 std::uintmax_t ServiceClient::fetch(JobId id, const std::filesystem::path& file) {

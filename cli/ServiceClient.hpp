@@ -39,7 +39,8 @@ class ServiceClient {
   std::uintmax_t fetch(JobId id, const std::filesystem::path& file);
 
  private:
-  nlohmann::json answer(const httplib::Result& result, int expected_class);
+  // The JSON body of a 2xx answer; throws for no answer or another status.
+  nlohmann::json answer(const httplib::Result& result);
   std::string base_url_;
   httplib::Client client_;
 };

@@ -144,6 +144,8 @@ void ApiServer::install_guards() {
   server_.set_payload_max_length(settings_.max_body_bytes);
   // Keep-alive connections hold a server thread; a short idle timeout lets shutdown finish fast.
   server_.set_keep_alive_timeout(2);
+  // Without it a response written in two pieces waits ~40 ms for the client's delayed ACK.
+  server_.set_tcp_nodelay(true);
   server_.set_pre_routing_handler([this](const httplib::Request& request,
                                          httplib::Response& response) {
     // A body far over the limit is refused without reading it.

@@ -16,13 +16,13 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <sstream>
 #include <string>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "server/CaseRunner.hpp"
+#include "tests/service/ServiceTestSupport.hpp"
 
 namespace liqdem::service::testing {
 
@@ -92,12 +92,7 @@ class ScriptedCaseRunner final : public CaseRunner {
       }
     }
     nlohmann::json result{{"tag", tag}, {"steps", steps}, {"start_from", nullptr}};
-    if (options.start_from) {
-      std::ifstream in(*options.start_from);
-      std::stringstream text;
-      text << in.rdbuf();
-      result["start_from"] = text.str();
-    }
+    if (options.start_from) result["start_from"] = read_text(*options.start_from);
     std::ofstream(options.result_file) << result.dump();
     auto index = options.result_file;
     std::ofstream(index.replace_extension(".xmf")) << options.result_file.filename().string();

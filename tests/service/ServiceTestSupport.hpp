@@ -9,7 +9,9 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -21,6 +23,7 @@
 
 #include "server/DaemonConfig.hpp"
 #include "server/DaemonMain.hpp"
+#include "server/queue/Job.hpp"
 
 namespace liqdem::service::testing {
 
@@ -42,6 +45,13 @@ class TemporaryFolder {
  private:
   std::filesystem::path path_;
 };
+
+inline std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 // Polls predicate every 10 ms until it holds or timeout passes; returns whether it held.
 inline bool wait_until(const std::function<bool()>& predicate,
@@ -98,7 +108,7 @@ inline std::string job_state(httplib::Client& client, std::int64_t id) {
 }
 
 inline bool is_finished_state(const std::string& state) {
-  return state == "succeeded" || state == "failed" || state == "cancelled";
+  return is_finished(parse_job_state(state));
 }
 
 // liqdemd_main in a forked child. The parent must not have other threads when it forks (the

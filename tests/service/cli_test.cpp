@@ -18,13 +18,6 @@ namespace {
 
 using namespace service::testing;
 
-std::string read_text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 struct CliRun {
   int exit_code;
   std::string out;

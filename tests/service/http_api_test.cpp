@@ -15,13 +15,6 @@ namespace {
 
 using namespace testing;
 
-std::string read_text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 class HttpApi : public ::testing::Test {
  protected:
   void start(DaemonConfig config, SeriesReader series_reader = read_result_series) {
