@@ -17,6 +17,7 @@ packages=(
   libcpp-httplib-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox libxml2-utils
+  python3-jsonschema
 )
 if ((with_peers)); then
   packages+=(liggghts lammps openmpi-bin python3-numpy python3-scipy time)

@@ -45,6 +45,9 @@ class Simulation {
              std::vector<PlaneWall> walls, SimulationSettings settings);
 
   void add_model(std::unique_ptr<StepModel> model);
+  // Call after changing a model's parameters (a stage's water): the stable time step and, when
+  // it is the default, the step itself are worked out again before the next step.
+  void models_changed() { prepared_ = false; }
   std::size_t add_group(RigidGroup group);
   void remove_groups();
   void remove_walls();
@@ -60,6 +63,13 @@ class Simulation {
   void step();
   void run(long long steps);
 
+  // Continues a run from a restart state: its clock, and the forces the particles carry are
+  // those of that state (so they are not evaluated again, which would differ in round-off).
+  void resume_from(double time, long long steps) {
+    time_ = time;
+    steps_ = steps;
+    forces_current_ = true;
+  }
   double time() const { return time_; }
   long long steps_done() const { return steps_; }
   int threads() const { return loop_threads_; }  // what the step loops use
@@ -80,9 +90,16 @@ class Simulation {
   void restore_contact_history(ContactHistory history);
 
   EnergyBudget energy() const;
-  // Number of touching pairs (overlap > 0) and largest overlap / smaller radius.
+  // Number of touching pairs (overlap > 0), and the deepest overlap over the smaller radius
+  // with the particles involved (j == kWall for a wall).
+  static constexpr std::size_t kWall = static_cast<std::size_t>(-1);
+  struct Overlap {
+    double ratio = 0;
+    std::size_t i = 0, j = 0;
+  };
   std::size_t contact_count() const;
-  double max_overlap_ratio() const;
+  Overlap deepest_overlap() const;
+  double max_overlap_ratio() const { return deepest_overlap().ratio; }
 
  private:
   void prepare();
@@ -96,7 +113,6 @@ class Simulation {
 
   // Calls f(i, j, overlap, shear) for every touching pair and, with j == kWall, every particle
   // touching a wall.
-  static constexpr std::size_t kWall = static_cast<std::size_t>(-1);
   template <class Visit>
   void for_each_overlap(Visit&& f) const {
     const ParticleArrays& p = particles_;
