@@ -43,6 +43,7 @@ Daemon::Daemon(const DaemonConfig& config, CaseRunner& runner, SeriesReader seri
               " queued again, " + std::to_string(recovered.cancelled) + " cancelled, " +
               std::to_string(recovered.failed) + " failed after too many attempts");
   }
+  results_.clear_running();  // no run is going yet; whatever is there was cut off
   port_ = api_.bind(config_.listen, config_.port);
   workers_.start();
   http_thread_ = std::thread([this] { api_.serve(); });

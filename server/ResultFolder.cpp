@@ -49,6 +49,10 @@ void ResultFolder::discard_running(JobId id) const {
   }
 }
 
+void ResultFolder::clear_running() const {
+  for (const auto& entry : fs::directory_iterator(running_)) fs::remove_all(entry.path());
+}
+
 std::optional<fs::path> ResultFolder::existing_result(JobId id) const {
   const auto file = final_file(id);
   std::error_code error;

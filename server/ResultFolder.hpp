@@ -20,6 +20,8 @@ class ResultFolder {
   void publish(JobId id) const;
   // Removes what an unfinished run wrote.
   void discard_running(JobId id) const;
+  // Removes everything in running/: at start-up, what runs cut off by a crash left there.
+  void clear_running() const;
   // The result of a job if it exists, with symlinks resolved. Throws std::runtime_error if it
   // resolves outside the results folder, so a planted link cannot serve other files.
   std::optional<std::filesystem::path> existing_result(JobId id) const;

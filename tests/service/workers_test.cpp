@@ -157,6 +157,15 @@ TEST_F(Workers, StopRequeuesRunningJobsAndARestartFinishesThem) {
   EXPECT_EQ(runner_.started_runs("a"), 2);
 }
 
+TEST_F(Workers, StartUpDeletesWhatCutOffRunsLeftInRunning) {
+  const auto running = folder_.path() / "data" / "results" / "running";
+  std::filesystem::create_directories(running);
+  std::ofstream(running / "7.h5") << "cut off";
+  std::ofstream(running / "7.xmf") << "7.h5";
+  start(1);
+  EXPECT_TRUE(std::filesystem::is_empty(running));
+}
+
 TEST_F(Workers, ASecondDaemonOnTheSameDataFolderIsRefused) {
   start(1);
   try {
