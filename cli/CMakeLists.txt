@@ -1,1 +1,10 @@
-# cli
+# The command line. Its code is part of liqdem_service (so tests drive it in-process);
+# the liqdem executable adds main().
+target_sources(liqdem_service PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/CliApp.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ProgressDisplay.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ServiceClient.cpp)
+
+add_executable(liqdem liqdem.cpp)
+target_link_libraries(liqdem PRIVATE liqdem_service)
+liqdem_warnings(liqdem)

@@ -1,0 +1,73 @@
+#include "server/ResultFolder.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace liqdem::service {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// <id>.h5, <id>.xmf, ...: every file of a run is named by its job id.
+std::vector<fs::path> files_of(const fs::path& folder, JobId id) {
+  std::vector<fs::path> files;
+  const auto stem = std::to_string(id);
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.path().stem() == stem) files.push_back(entry.path());
+  }
+  return files;
+}
+
+}  // namespace
+
+ResultFolder::ResultFolder(const fs::path& data_dir) {
+  fs::create_directories(data_dir / "results" / "running");
+  folder_ = fs::canonical(data_dir / "results");
+  running_ = folder_ / "running";
+}
+
+fs::path ResultFolder::final_file(JobId id) const { return folder_ / (std::to_string(id) + ".h5"); }
+
+fs::path ResultFolder::running_file(JobId id) const {
+  return running_ / (std::to_string(id) + ".h5");
+}
+
+void ResultFolder::publish(JobId id) const {
+  if (!fs::exists(running_file(id))) {
+    throw std::runtime_error("the run of job " + std::to_string(id) + " wrote no result file " +
+                             running_file(id).string());
+  }
+  for (const auto& file : files_of(running_, id)) fs::rename(file, folder_ / file.filename());
+}
+
+void ResultFolder::discard_running(JobId id) const {
+  for (const auto& file : files_of(running_, id)) {
+    std::error_code ignored;
+    fs::remove(file, ignored);
+  }
+}
+
+void ResultFolder::clear_running() const {
+  for (const auto& entry : fs::directory_iterator(running_)) fs::remove_all(entry.path());
+}
+
+std::optional<fs::path> ResultFolder::existing_result(JobId id) const {
+  const auto file = final_file(id);
+  std::error_code error;
+  const auto resolved = fs::canonical(file, error);
+  if (error) {
+    if (!fs::exists(fs::symlink_status(file))) return std::nullopt;
+    throw std::runtime_error("result of job " + std::to_string(id) + " cannot be resolved: " +
+                             error.message());
+  }
+  if (resolved.parent_path() != folder_ || !fs::is_regular_file(resolved)) {
+    throw std::runtime_error("result of job " + std::to_string(id) + " resolves to " +
+                             resolved.string() + ", not a file in the results folder " +
+                             folder_.string());
+  }
+  return resolved;
+}
+
+}  // namespace liqdem::service
