@@ -20,6 +20,21 @@ void check_run_health(const Simulation& sim) {
       throw std::runtime_error(msg.str());
     }
   }
+  // A grain flung a whole domain size beyond the box has been given energy no load supplies.
+  const Domain& d = sim.domain();
+  const Vec3 margin = d.size();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    for (int a = d.periodic_x ? 1 : 0; a < 3; ++a) {
+      if (x[a] < d.lo[a] - margin[a] || x[a] > d.hi[a] + margin[a]) {
+        std::ostringstream msg;
+        msg << "blow-up at step " << sim.steps_done() << " (t = " << sim.time() << " s): particle " << i
+            << " (type " << static_cast<int>(p.type[i]) << ") was thrown out of the domain to "
+            << "xyz"[a] << " = " << x[a] << " m with speed " << p.velocity[i].norm() << " m/s";
+        throw std::runtime_error(msg.str());
+      }
+    }
+  }
   const Simulation::Overlap deepest = sim.deepest_overlap();
   if (deepest.ratio > kMaxOverlapRatio) {
     std::ostringstream msg;

@@ -93,6 +93,18 @@ RunSummary run_case(const nlohmann::json& case_json, const RunOptions& options) 
   run.diagnostics["dt_limit_s"] = sim.stable_time_step();
   run.diagnostics["simulated_time_s"] = sim.time();
   run.diagnostics["max_overlap_ratio"] = sim.max_overlap_ratio();
+  run.diagnostics["neighbour_builds"] = static_cast<std::int64_t>(sim.neighbours().builds());
+  {
+    const ParticleArrays& p = sim.particles();
+    Vec3 lo = p.position.front(), hi = lo;
+    for (const Vec3& x : p.position) {
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+    run.diagnostics["particles_y_min_m"] = lo.y();
+    run.diagnostics["particles_y_max_m"] = hi.y();
+    run.diagnostics["particles_z_max_m"] = hi.z();
+  }
   const EnergyBudget e = sim.energy();
   run.diagnostics["energy_kinetic_j"] = e.translational + e.rotational;
   run.diagnostics["energy_elastic_j"] = e.elastic;
