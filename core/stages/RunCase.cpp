@@ -59,6 +59,8 @@ RunSummary run_case(const nlohmann::json& case_json, const RunOptions& options) 
   Simulation& sim = *scene.sim;
   const long long steps_before = sim.steps_done();
 
+  // A result named into a folder that does not exist yet gets the folder (results/x.h5).
+  if (options.result_file.has_parent_path()) std::filesystem::create_directories(options.result_file.parent_path());
   ResultWriter out(options.result_file);
   out.write_case(case_json.dump(2));
   double total = 0;

@@ -50,14 +50,15 @@ TEST(RunCase, ContinuingFromAResultEqualsTheUninterruptedRun) {
   RunOptions o;
   o.result_file = scratch("whole.h5");
   run_case(whole, o);
-  o.result_file = scratch("pack.h5");
+  fs::remove_all(scratch("fresh"));
+  o.result_file = scratch("fresh") / "pack.h5";  // a folder that does not exist yet is made
   run_case(pack, o);
 
   nlohmann::json rest = pack;
   rest["scene"]["particles"].erase("lattice");
   rest["scene"]["particles"].erase("radius");
   rest["scene"]["particles"].erase("seed");
-  rest["start_from"] = {{"result", scratch("pack.h5").string()}};
+  rest["start_from"] = {{"result", (scratch("fresh") / "pack.h5").string()}};
   rest["stages"] = nlohmann::json::array({hold_stage(0.005)});
   o.result_file = scratch("rest.h5");
   const RunSummary s = run_case(rest, o);
