@@ -162,27 +162,26 @@ void Simulation::rebuild_neighbours() {
   }
 }
 
+namespace {
+// A group's velocity after a_dt more of its acceleration; prescribed components take their value
+// at `time`.
+Vec3 advanced_velocity(const RigidGroup& g, double a_dt, double time) {
+  const Vec3 total = g.member_force + g.external_force;
+  Vec3 v;
+  for (int a = 0; a < 3; ++a)
+    v[a] = g.is_prescribed(a) ? g.prescribed_velocity[a](time) : g.velocity[a] + a_dt * total[a] / g.mass;
+  return v;
+}
+}  // namespace
+
 void Simulation::advance_group_velocities(double a_dt, double time) {
-  for (RigidGroup& g : groups_) {
-    const Vec3 total = g.member_force + g.external_force;
-    for (int a = 0; a < 3; ++a) {
-      g.velocity[a] = g.is_prescribed(a) ? g.prescribed_velocity[a](time)
-                                         : g.velocity[a] + a_dt * total[a] / g.mass;
-    }
-  }
+  for (RigidGroup& g : groups_) g.velocity = advanced_velocity(g, a_dt, time);
 }
 
 void Simulation::kick_drift() {
   const double dt = dt_, h = 0.5 * dt_;
   advance_group_velocities(h, time_ + h);
-  for (std::size_t g = 0; g < groups_.size(); ++g) {
-    const RigidGroup& grp = groups_[g];
-    const Vec3 total = grp.member_force + grp.external_force;
-    for (int a = 0; a < 3; ++a) {
-      group_eval_[g][a] = grp.is_prescribed(a) ? grp.prescribed_velocity[a](time_ + dt)
-                                               : grp.velocity[a] + h * total[a] / grp.mass;
-    }
-  }
+  for (std::size_t g = 0; g < groups_.size(); ++g) group_eval_[g] = advanced_velocity(groups_[g], h, time_ + dt);
   ParticleArrays& p = particles_;
   const std::vector<Vec3>& x0 = neighbours_.built_positions();
   const Vec3 g = settings_.gravity;
