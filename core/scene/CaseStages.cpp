@@ -158,9 +158,8 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
   t.vertical_stress = r.number("vertical_stress", positive("Pa"), Need::Required,
                                "vertical stress carried by the loading plate")
                           .value_or(0.0);
-  t.confining_pressure = r.number("confining_pressure", non_negative("Pa"), Need::Required,
-                                  "confining pressure Pc on the y sides")
-                             .value_or(0.0);
+  const bool confining = r.has("confining_pressure");
+  t.confining_pressure = r.number("confining_pressure", non_negative("Pa"), Need::Optional, "").value_or(0.0);
   t.plate_level =
       r.number("plate_level", interval(0.0, false, 1.0, false), Need::Optional, "").value_or(0.85);
   t.touch_tolerance = r.number("touch_tolerance", non_negative(), Need::Optional, "").value_or(0.1);
@@ -189,6 +188,13 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
                                            "the sides and are replaced by Pc)");
     }
   }
+  if (drainage == Drainage::Undrained && !confining)
+    r.error("confining_pressure",
+            "undrained shear replaces the y walls with the confining pressure Pc: give it in Pa");
+  if (drainage == Drainage::ConstantVolume && confining)
+    r.error("confining_pressure",
+            "constant_volume keeps the rigid y walls (the specimen keeps its width): remove "
+            "confining_pressure, or use \"undrained\"");
   if (drainage && ctx.water_known()) {
     if (*drainage == Drainage::Undrained && !ctx.has_water())
       r.error("drainage",

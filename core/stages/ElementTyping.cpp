@@ -13,19 +13,14 @@ TypedElements assign_torsion_types(ParticleArrays& p, const TorsionTyping& t) {
     const Vec3& x = p.position[i];
     const double r = p.radius[i];
     const double reach = r * (1.0 + t.tolerance);
-    ParticleType type = ParticleType::Free;
-    if (x.z() - t.base_z <= reach) type = ParticleType::Base;
-    else if (x.z() > t.plate_level) type = ParticleType::LoadingPlate;
-    else if (x.y() - t.y_lo <= reach) type = ParticleType::SideNegY;
-    else if (t.y_hi - x.y() <= reach) type = ParticleType::SidePosY;
-    p.type[i] = type;
     const auto idx = static_cast<std::uint32_t>(i);
-    switch (type) {
-      case ParticleType::Base: out.base.push_back(idx); break;
-      case ParticleType::LoadingPlate: out.plate.push_back(idx); break;
-      case ParticleType::SideNegY: out.side_lo.push_back(idx); break;
-      case ParticleType::SidePosY: out.side_hi.push_back(idx); break;
-      case ParticleType::Free: break;
+    p.type[i] = ParticleType::Free;
+    if (x.z() - t.base_z <= reach) {
+      p.type[i] = ParticleType::Base;
+      out.base.push_back(idx);
+    } else if (x.z() > t.plate_level) {
+      p.type[i] = ParticleType::LoadingPlate;
+      out.plate.push_back(idx);
     }
   }
   if (out.base.empty()) throw std::invalid_argument("torsion typing: no element touches the base wall");

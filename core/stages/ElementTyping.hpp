@@ -6,19 +6,19 @@
 
 namespace liqdem {
 
-// The paper's element types for the torsion strip (Fig. 4), assigned once from the packed bed:
-// type 1 touches the base wall, type 2 has its centre above the plate level, types 3 and 4 touch
-// the y = lo / y = hi walls. "Touching" means a gap of at most tolerance x radius, because a
-// settled bed rests on its walls with only elastic overlaps.
+// The paper's rigid element types for the torsion strip (Fig. 4), assigned once from the packed
+// bed: type 1 touches the base wall, type 2 has its centre above the plate level. "Touching" means
+// a gap of at most tolerance x radius, because a settled bed rests on its walls with only elastic
+// overlaps. Every other element is left free; types 3 and 4 (the outermost on each y side) change
+// as the specimen deforms and are chosen each step by ConfiningPressure.
 struct TorsionTyping {
   double base_z = 0;        // base wall height
   double plate_level = 0;   // z above which centres belong to the loading plate
-  double y_lo = 0, y_hi = 0;
   double tolerance = 0.1;
 };
 
 struct TypedElements {
-  std::vector<std::uint32_t> base, plate, side_lo, side_hi;
+  std::vector<std::uint32_t> base, plate;
 };
 
 TypedElements assign_torsion_types(ParticleArrays& particles, const TorsionTyping& typing);

@@ -29,18 +29,38 @@ struct DoubleAmplitude {
   }
 };
 
-// Pore-volume weighted mean excess pressure of the cells whose centres lie in the specimen
-// (between the base and the plate level).
-double specimen_pore_pressure(const PoreWaterGrid& grid, double base_z, double top_z) {
+// Pore-volume weighted mean excess pressure of the sealed specimen: the cell layers below the cap.
+double specimen_pore_pressure(const PoreWaterGrid& grid, int cap) {
   double sum = 0, volume = 0;
   const CellGrid& cells = grid.cells();
   for (std::size_t c = 0; c < cells.cell_count(); ++c) {
-    const double z = cells.centre(c).z();
-    if (z < base_z || z > top_z) continue;
+    if (cells.ijk(c)[2] >= cap) continue;
     sum += grid.pressure(c) * grid.pore_volume(c);
     volume += grid.pore_volume(c);
   }
   return volume > 0 ? sum / volume : 0.0;
+}
+
+// With water, the plate level snaps to a face plane of the cell grid: sealed, that plane is the
+// specimen's impermeable top cap, and the elements above it are the plate. The nearest plane to
+// the requested level, or the next one down if that lies above the bed's surface.
+int cap_plane(const CellGrid& cells, double level, double bed_top, const std::string& stage) {
+  int plane = static_cast<int>(std::lround((level - cells.lo.z()) * cells.inv_h));
+  if (cells.lo.z() + plane * cells.h >= bed_top) --plane;
+  if (plane < 1 || plane > cells.n[2] - 1)
+    throw std::invalid_argument("stage '" + stage + "': undrained shear seals the specimen at a face plane of the " +
+                                std::to_string(cells.h) + " m cells below the bed's surface at " +
+                                std::to_string(bed_top) + " m, and there is none above the base; use smaller cells");
+  return plane;
+}
+
+// Mean excess pressure of the cell layer just below a sealed plane: the water's push on the cap.
+double pressure_below(const PoreWaterGrid& grid, int plane) {
+  const CellGrid& cells = grid.cells();
+  double sum = 0;
+  for (int j = 0; j < cells.n[1]; ++j)
+    for (int i = 0; i < cells.n[0]; ++i) sum += grid.pressure(cells.index(i, j, plane - 1));
+  return sum / (cells.n[0] * cells.n[1]);
 }
 
 }  // namespace
@@ -53,13 +73,18 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   Simulation& sim = run.sim;
   const Domain& d = sim.domain();
   const double base_z = d.lo.z();
-  const double d_max = 2 * *std::max_element(sim.particles().radius.begin(), sim.particles().radius.end());
+  const std::vector<double>& radius = sim.particles().radius;
+  const double d_max = 2 * *std::max_element(radius.begin(), radius.end());
   const double packed_height = bed_surface_height(sim.particles(), base_z, 2 * d_max);
   TorsionTyping typing;
   typing.base_z = base_z;
   typing.plate_level = base_z + load.plate_level * packed_height;
-  typing.y_lo = d.lo.y();
-  typing.y_hi = d.hi.y();
+  int cap = 0;
+  if (run.water) {
+    const CellGrid& cells = run.water->grid().cells();
+    cap = cap_plane(cells, typing.plate_level, base_z + packed_height, stage.name);
+    typing.plate_level = cells.lo.z() + cap * cells.h;
+  }
   typing.tolerance = load.touch_tolerance;
   const TypedElements typed = assign_torsion_types(sim.particles(), typing);
   // A plate that does not cover the specimen would push single grains into it.
@@ -69,14 +94,28 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
                                 " elements lie above the plate level, too few to cover the specimen; "
                                 "lower plate_level (now " + std::to_string(load.plate_level) + ")");
 
-  // The y walls give way to the cell pressures; the base wall stays under the fixed base.
-  std::vector<PlaneWall> kept;
-  for (PlaneWall& w : sim.walls())
-    if (std::abs(w.normal.y()) < 0.5) kept.push_back(std::move(w));
-  sim.walls() = std::move(kept);
-  auto confining = std::make_unique<ConfiningPressure>(0.0);
-  ConfiningPressure& cell_pressure = *confining;
-  sim.add_model(std::move(confining));
+  // Undrained, the y walls give way to the cell pressures less the pore pressure behind the
+  // membrane. At constant volume they stay: the specimen keeps its width as well as its height.
+  const bool undrained = load.drainage == Drainage::Undrained;
+  ConfiningPressure* cell_pressure = nullptr;
+  double specimen_u = 0;  // mean excess pore pressure below the cap, updated every step
+  if (undrained) {
+    std::vector<PlaneWall> kept;
+    for (PlaneWall& w : sim.walls())
+      if (std::abs(w.normal.y()) < 0.5) kept.push_back(std::move(w));
+    sim.walls() = std::move(kept);
+    std::vector<double> sorted(radius);
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double column = std::sqrt(std::numbers::pi) * sorted[sorted.size() / 2];
+    // The membrane sees the specimen's mean pore pressure, not that of the cell an element is in:
+    // the fixed cells reach past the moving membrane, and a side cell that grains leave goes into
+    // suction that would pull the membrane in further, a feedback the real specimen does not have.
+    ConfiningPressure::PorePressureAt pore;
+    if (run.water) pore = [&specimen_u](const Vec3&) { return std::max(0.0, specimen_u); };
+    auto confining = std::make_unique<ConfiningPressure>(0.0, column, std::move(pore));
+    cell_pressure = confining.get();
+    sim.add_model(std::move(confining));
+  }
 
   sim.remove_groups();
   sim.add_group(RigidGroup::fixed("base", typed.base));
@@ -114,12 +153,13 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   plate_start /= plate_mass;
 
   // Consolidation drains through the top, as a laboratory specimen does before its valves close.
-  const bool undrained = load.drainage == Drainage::Undrained;
-  if (run.water && undrained) run.water->grid().set_drained(DomainFace::ZHigh, true);
+  // Then the specimen is sealed at the cap; the water above it stays drained.
+  if (run.water) run.water->grid().set_drained(DomainFace::ZHigh, true);
 
   double displacement = 0, plate_dz = 0;  // plate motion since the stage start
   double sigma0 = load.vertical_stress;   // effective vertical stress when the cycles start
-  double ru = 0, tau = 0, sigma_eff = load.vertical_stress, max_ru = 0;
+  double u0 = 0;                          // pore pressure when the cycles start
+  double ru = 0, tau = 0, sigma_eff = load.vertical_stress, max_ru = 0, cap_pressure = 0;
   bool cycling = false, liquefied = false;
   double cycles_to_liquefaction = -1;
   DoubleAmplitude da;
@@ -131,17 +171,18 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   };
   auto start_cycles = [&] {
     cycling = true;
-    if (load.drainage == Drainage::ConstantVolume) {
+    if (!undrained) {
       RigidGroup& g = sim.groups()[plate_group];
       g.prescribed_velocity[2] = [](double) { return 0.0; };
       sigma0 = soil_vertical_stress();
     }
     if (run.water) {
-      PoreWaterGrid& grid = run.water->grid();
-      if (undrained) grid.set_drained(DomainFace::ZHigh, false);
-      for (std::size_t c = 0; c < grid.cells().cell_count(); ++c)
-        if (!grid.is_prescribed(c)) grid.set_pressure(c, 0.0);
-      grid.reset_pore_volume(sim.particles());
+      // What is left of the consolidation's excess pressure is the back pressure the cycles start
+      // from, as in a laboratory test: ru counts the rise above it.
+      run.water->grid().seal_faces(2, cap);
+      u0 = specimen_pore_pressure(run.water->grid(), cap);
+      sigma0 = load.vertical_stress - u0;
+      run.diagnostics[stage.name + "/pore_pressure_at_cycle_start_pa"] = u0;
     }
     run.diagnostics[stage.name + "/consolidation_settlement_m"] = -plate_dz;
     displacement = 0;
@@ -149,10 +190,11 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   auto measure = [&] {
     const RigidGroup& g = sim.groups()[plate_group];
     tau = -g.member_force.x() / area;
-    if (run.water && undrained) {
-      const double u = specimen_pore_pressure(run.water->grid(), base_z, typing.plate_level);
-      sigma_eff = load.vertical_stress - u;
-      ru = cycling ? u / sigma0 : 0.0;
+    if (run.water) {
+      specimen_u = specimen_pore_pressure(run.water->grid(), cap);
+      sigma_eff = load.vertical_stress - specimen_u;
+      ru = cycling ? (specimen_u - u0) / sigma0 : 0.0;
+      cap_pressure = cycling ? pressure_below(run.water->grid(), cap) : 0.0;
     } else {
       sigma_eff = soil_vertical_stress();
       ru = cycling ? 1.0 - sigma_eff / sigma0 : 0.0;
@@ -177,8 +219,9 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     displacement += g.velocity.x() * dt;
     plate_dz += g.velocity.z() * dt;
     const double fraction = load_fraction(sim.time());
-    g.external_force.z() = -fraction * load.vertical_stress * area;
-    cell_pressure.set_pressure(fraction * load.confining_pressure);
+    // The pore water under the sealed cap carries its share of the vertical load.
+    g.external_force.z() = (cap_pressure - fraction * load.vertical_stress) * area;
+    if (cell_pressure) cell_pressure->set_pressure(fraction * load.confining_pressure);
     if (!cycling && sim.time() >= t_cycles) start_cycles();
     if (!strain_control && cycling)
       sim.groups()[plate_group].external_force.x() = tau_amp * area * std::sin(kTwoPi * f * (sim.time() - t_cycles));
@@ -194,6 +237,7 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     }
     return liquefied && load.liquefaction.stop;
   });
+  if (run.water) run.water->grid().clear_seals();
   const std::string key = stage.name + "/";
   run.diagnostics[key + "time_s"] = ran;
   run.diagnostics[key + "liquefied"] = std::int64_t{liquefied};
@@ -203,7 +247,6 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   run.diagnostics[key + "specimen_height_m"] = specimen_height;
   run.diagnostics[key + "plate_elements"] = static_cast<std::int64_t>(typed.plate.size());
   run.diagnostics[key + "base_elements"] = static_cast<std::int64_t>(typed.base.size());
-  run.diagnostics[key + "side_elements"] = static_cast<std::int64_t>(typed.side_lo.size() + typed.side_hi.size());
 }
 
 }  // namespace liqdem

@@ -1,5 +1,7 @@
 #pragma once
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 #include "core/geometry/Domain.hpp"
@@ -34,6 +36,12 @@ struct CellGrid {
     return lo + h * Vec3(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5);
   }
   bool is_periodic(int axis) const { return axis == 0 && periodic_x; }
+  // The cell holding point x; a point outside the grid maps to the nearest boundary cell.
+  std::size_t cell_containing(const Vec3& x) const {
+    std::array<int, 3> c{};
+    for (int d = 0; d < 3; ++d) c[d] = std::clamp(static_cast<int>(std::floor((x[d] - lo[d]) * inv_h)), 0, n[d] - 1);
+    return index(c[0], c[1], c[2]);
+  }
 };
 
 }  // namespace liqdem

@@ -88,6 +88,22 @@ void PoreWaterGrid::set_drained(DomainFace face, bool drained) {
   rebuild_topology();
 }
 
+void PoreWaterGrid::seal_faces(int axis, int index) {
+  if (axis < 0 || axis > 2) throw std::invalid_argument("water seal: axis must be 0, 1 or 2, got " + std::to_string(axis));
+  const int n = grid_.n[axis];
+  if (index < 1 || index > n - 1)
+    throw std::invalid_argument("water seal: face plane " + std::to_string(index) + " along axis " + std::to_string(axis) +
+                                " is not inside the grid (1.." + std::to_string(n - 1) + ")");
+  sealed_[axis].resize(static_cast<std::size_t>(n) + 1, 0);
+  sealed_[axis][static_cast<std::size_t>(index)] = 1;
+  rebuild_topology();
+}
+
+void PoreWaterGrid::clear_seals() {
+  for (auto& s : sealed_) s.clear();
+  rebuild_topology();
+}
+
 void PoreWaterGrid::set_inflow(std::size_t cell, double rate) {
   if (cell >= grid_.cell_count()) throw std::out_of_range("water inflow: " + cell_name(grid_, cell) + " is not in the grid");
   require(std::isfinite(rate), "inflow rate", rate, "finite (m^3/s)");
@@ -135,6 +151,8 @@ bool PoreWaterGrid::has_neighbour(std::size_t cell, int axis, int side, std::siz
   auto c = grid_.ijk(cell);
   const int n = grid_.n[axis];
   int i = c[axis] + side;
+  const auto plane = static_cast<std::size_t>(side > 0 ? c[axis] + 1 : c[axis]);
+  if (!sealed_[axis].empty() && sealed_[axis][plane]) return false;
   if (i < 0 || i >= n) {
     if (!grid_.is_periodic(axis) || n == 1) return false;
     i = (i + n) % n;
@@ -369,18 +387,20 @@ void PoreWaterGrid::face_pressure_gradients(std::vector<Vec3>& low, std::vector<
   low.assign(n, Vec3::Zero());
   high.assign(n, Vec3::Zero());
   const double h = grid_.h;
-  for (std::size_t a = 0; a < n; ++a)
+  for (std::size_t a = 0; a < n; ++a) {
+    const auto c = grid_.ijk(a);
     for (int d = 0; d < 3; ++d) {
       std::size_t b;
       if (has_neighbour(a, d, -1, b))
         low[a][d] = (pressure_[a] - pressure_[b]) / h;
-      else if (drained_[2 * d])
+      else if (c[d] == 0 && drained_[2 * d])
         low[a][d] = pressure_[a] / (0.5 * h);
       if (has_neighbour(a, d, +1, b))
         high[a][d] = (pressure_[b] - pressure_[a]) / h;
-      else if (drained_[2 * d + 1])
+      else if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1])
         high[a][d] = -pressure_[a] / (0.5 * h);
     }
+  }
 }
 
 }  // namespace liqdem

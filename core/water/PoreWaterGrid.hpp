@@ -81,6 +81,11 @@ class PoreWaterGrid {
   // Periodic x faces cannot be drained (they are not boundaries).
   void set_drained(DomainFace face, bool drained = true);
   bool is_drained(DomainFace face) const { return drained_[static_cast<int>(face)]; }
+  // An impermeable plane inside the grid (the top cap of an undrained specimen): the faces between
+  // cell layers index - 1 and index along axis pass no Darcy flow and no carried water, and give
+  // no pressure gradient. index in [1, n - 1]; clear_seals() opens them all again.
+  void seal_faces(int axis, int index);
+  void clear_seals();
   // Sources. An inflow rate [m^3/s] of water entering the cell (negative withdraws); a prescribed
   // excess pressure holds the cell at P and supplies whatever flows to its neighbours.
   void set_inflow(std::size_t cell, double rate);
@@ -150,6 +155,7 @@ class PoreWaterGrid {
   double porosity_cap_ = 0.6;
   int max_explicit_substeps_ = 100;
   bool drained_[6] = {false, false, false, false, false, false};
+  std::vector<char> sealed_[3];  // per axis, per face plane 0..n: 1 if sealed
   bool have_pore_volume_ = false;
 
   std::vector<double> pressure_, solid_, pore_, inflow_;

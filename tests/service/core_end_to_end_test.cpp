@@ -1,6 +1,7 @@
 // The daemon and the CLI with the real core (CoreCaseRunner) on tiny cases: what the daemon
-// produces equals a local `liqdem run` of the same case, and a job chained to a packing job
+// produces equals a local `liqdem run` of the same case, and a shear job chained to a packing job
 // equals the same chain run locally.
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -83,14 +84,15 @@ class CoreEndToEnd : public ::testing::Test {
     EXPECT_EQ(code, cli::kExitOk) << stderr_text.str();
     return code;
   }
-  nlohmann::json wait_finished(JobId id) {
+  // The bound is generous because the tests share two cores with the rest of the suite.
+  nlohmann::json wait_finished(JobId id, std::chrono::seconds bound = std::chrono::seconds(15)) {
     nlohmann::json job;
     EXPECT_TRUE(wait_until(
         [&] {
           job = get_json(*client_, "/v1/jobs/" + std::to_string(id)).body;
           return is_finished_state(job.at("state"));
         },
-        std::chrono::seconds(15)));
+        bound));
     return job;
   }
   std::filesystem::path fetch(JobId id) {
@@ -147,24 +149,30 @@ TEST_F(CoreEndToEnd, FetchedResultEqualsALocalRunOfTheSameCase) {
   }
 }
 
-TEST_F(CoreEndToEnd, AJobChainedToAPackingJobEqualsTheLocalChain) {
-  const auto packing = submit_ok(*client_, tiny_case("packing_tiny"));
-  auto hold = tiny_case("hold_tiny");
-  hold["start_from"] = {{"job", std::to_string(packing)}};
-  const auto held = submit_ok(*client_, hold);
-  const auto job = wait_finished(held);
+TEST_F(CoreEndToEnd, AShearJobChainedToAPackingJobEqualsTheLocalChain) {
+  const auto packing = submit_ok(*client_, tiny_case("strip_packing_tiny"));
+  auto shear = tiny_case("strip_shear_tiny");
+  shear["start_from"] = {{"job", std::to_string(packing)}};
+  const auto sheared = submit_ok(*client_, shear);
+  const auto job = wait_finished(sheared, std::chrono::seconds(300));
   ASSERT_EQ(job.at("state"), "succeeded") << job.dump();
   EXPECT_EQ(job.at("depends_on"), packing);
 
   const auto local_packing = folder_.path() / "packing_local.h5";
-  ASSERT_EQ(local_run(write_case("packing.json", tiny_case("packing_tiny")), local_packing), cli::kExitOk);
-  auto local_hold_case = tiny_case("hold_tiny");
-  local_hold_case["start_from"] = {{"result", local_packing.string()}};
-  const auto local_hold = folder_.path() / "hold_local.h5";
-  ASSERT_EQ(local_run(write_case("hold.json", local_hold_case), local_hold), cli::kExitOk);
-  expect_same_simulation(fetch(held), local_hold);
-  EXPECT_EQ(ResultReader(local_hold).final_state().particles.size(), 72u)
-      << "the chained run continued packing_tiny's 72 elements";
+  ASSERT_EQ(local_run(write_case("packing.json", tiny_case("strip_packing_tiny")), local_packing), cli::kExitOk);
+  auto local_shear_case = tiny_case("strip_shear_tiny");
+  local_shear_case["start_from"] = {{"result", local_packing.string()}};
+  const auto local_shear = folder_.path() / "shear_local.h5";
+  ASSERT_EQ(local_run(write_case("shear.json", local_shear_case), local_shear), cli::kExitOk);
+  expect_same_simulation(fetch(sheared), local_shear);
+  const ResultReader result(local_shear);
+  EXPECT_EQ(result.final_state().particles.size(), 288u) << "the shear continued strip_packing_tiny's 288 elements";
+  // The shear stage ran on the packed specimen: its stress history is there and not trivial.
+  const auto tau = result.series("shear/shear_stress");
+  ASSERT_FALSE(tau.columns.empty());
+  const auto [lo, hi] = std::minmax_element(tau.columns[0].values.begin(), tau.columns[0].values.end());
+  EXPECT_LT(*lo, 0.0);
+  EXPECT_GT(*hi, 0.0);
 }
 
 TEST_F(CoreEndToEnd, TheCoreValidatorsErrorsComeBackWithTheirPaths) {

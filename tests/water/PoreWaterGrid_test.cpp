@@ -397,3 +397,54 @@ TEST(PoreWaterGrid, InjectedVolumeIsStoredOrDrained) {
     EXPECT_LE(std::abs(b.residual()), 1e-12 * b.injected);
   }
 }
+
+TEST(PoreWaterGrid, SealedPlanePassesNoFlowAndGivesNoGradient) {
+  // Prescribed P at the bottom of a drained column sealed at plane 4: below the seal the water
+  // stands at P, above it drains to zero, and nothing flows (exact: no face conducts across).
+  const int N = 8;
+  const double h = 0.05, P = 5e3;
+  PoreWaterGrid grid(box(Vec3(h, h, N * h)), h, water(1e8, 2e-4));
+  grid.set_drained(DomainFace::ZHigh);
+  grid.seal_faces(2, 4);
+  grid.reset_pore_volume(ParticleArrays{});
+  grid.set_prescribed_pressure(0, P);
+  for (int s = 0; s < 3; ++s) grid.advance(ParticleArrays{}, 1e4);
+  for (int c = 1; c < 4; ++c) EXPECT_NEAR(grid.pressure(c), P, 1e-9 * P);
+  for (int c = 4; c < N; ++c) EXPECT_NEAR(grid.pressure(c), 0.0, 1e-9 * P);
+  EXPECT_EQ(grid.balance().drained, 0.0);
+  std::vector<Vec3> low, high;
+  grid.face_pressure_gradients(low, high);
+  EXPECT_EQ(high[3].z(), 0.0);
+  EXPECT_EQ(low[4].z(), 0.0);
+  EXPECT_NEAR(high[N - 1].z(), 0.0, 1e-9 * P / h);  // the drained top still acts on its cell
+
+  grid.clear_seals();
+  grid.advance(ParticleArrays{}, 1e4);
+  EXPECT_GT(grid.pressure(5), 0.1 * P);
+  EXPECT_THROW(grid.seal_faces(2, 0), std::invalid_argument);
+  EXPECT_THROW(grid.seal_faces(2, N), std::invalid_argument);
+}
+
+TEST(PoreWaterGrid, SealedPlaneCarriesNoWaterWithTheGrains) {
+  // A grain crossing a sealed plane into a closed cell takes no water with it: the cell's pressure
+  // rises by eq. (1) alone, Ew (PV_old - PV_new) / PV_old, to round-off. Unsealed, the skeleton
+  // carries water across the face with it, which raises the pressure further.
+  const double h = 0.01, Ew = 1e6, r = 0.003;
+  auto pressure_rise = [&](bool sealed) {
+    PoreWaterGrid grid(box(Vec3(h, h, 2 * h)), h, water(Ew, 0.0));
+    if (sealed) grid.seal_faces(2, 1);
+    ParticleArrays p;
+    p.add(Vec3(0.5 * h, 0.5 * h, h + 0.5 * r), r, 2650.0);
+    grid.reset_pore_volume(p);
+    const double pore_before = grid.pore_volume(0);
+    const double dz = 0.2 * r, dt = 1e-3;
+    p.velocity[0] = Vec3(0, 0, -dz / dt);
+    p.position[0].z() -= dz;
+    grid.advance(p, dt);
+    return std::pair{grid.pressure(0), Ew * (pore_before - grid.pore_volume(0)) / pore_before};
+  };
+  const auto [sealed, eq1] = pressure_rise(true);
+  EXPECT_GT(eq1, 0.0);
+  EXPECT_NEAR(sealed, eq1, 1e-9 * eq1);
+  EXPECT_GT(pressure_rise(false).first, 1.5 * eq1);
+}
