@@ -7,6 +7,7 @@
 
 #include "core/boundaries/ConfiningPressure.hpp"
 #include "core/stages/ElementTyping.hpp"
+#include "core/water/CapPressure.hpp"
 
 namespace liqdem {
 
@@ -54,15 +55,6 @@ int cap_plane(const CellGrid& cells, double level, double bed_top, const std::st
   return plane;
 }
 
-// Mean excess pressure of the cell layer just below a sealed plane: the water's push on the cap.
-double pressure_below(const PoreWaterGrid& grid, int plane) {
-  const CellGrid& cells = grid.cells();
-  double sum = 0;
-  for (int j = 0; j < cells.n[1]; ++j)
-    for (int i = 0; i < cells.n[0]; ++i) sum += grid.pressure(cells.index(i, j, plane - 1));
-  return sum / (cells.n[0] * cells.n[1]);
-}
-
 }  // namespace
 
 double torsion_shear_duration(const TorsionShearLoading& l) {
@@ -98,7 +90,6 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   // membrane. At constant volume they stay: the specimen keeps its width as well as its height.
   const bool undrained = load.drainage == Drainage::Undrained;
   ConfiningPressure* cell_pressure = nullptr;
-  double specimen_u = 0;  // mean excess pore pressure below the cap, updated every step
   if (undrained) {
     std::vector<PlaneWall> kept;
     for (PlaneWall& w : sim.walls())
@@ -107,11 +98,11 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     std::vector<double> sorted(radius);
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double column = std::sqrt(std::numbers::pi) * sorted[sorted.size() / 2];
-    // The membrane sees the specimen's mean pore pressure, not that of the cell an element is in:
-    // the fixed cells reach past the moving membrane, and a side cell that grains leave goes into
-    // suction that would pull the membrane in further, a feedback the real specimen does not have.
-    ConfiningPressure::PorePressureAt pore;
-    if (run.water) pore = [&specimen_u](const Vec3&) { return std::max(0.0, specimen_u); };
+    ConfiningPressure::MembranePorePressure pore;
+    if (run.water) {
+      const PoreWaterGrid& grid = run.water->grid();
+      pore = [&grid, cap] { return specimen_pore_pressure(grid, cap); };
+    }
     auto confining = std::make_unique<ConfiningPressure>(0.0, column, std::move(pore));
     cell_pressure = confining.get();
     sim.add_model(std::move(confining));
@@ -154,12 +145,18 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
 
   // Consolidation drains through the top, as a laboratory specimen does before its valves close.
   // Then the specimen is sealed at the cap; the water above it stays drained.
-  if (run.water) run.water->grid().set_drained(DomainFace::ZHigh, true);
+  CapPressure* cap_pressure = nullptr;
+  if (run.water) {
+    run.water->grid().set_drained(DomainFace::ZHigh, true);
+    auto model = std::make_unique<CapPressure>(run.water->grid(), cap, typed.plate);
+    cap_pressure = model.get();
+    sim.add_model(std::move(model));
+  }
 
   double displacement = 0, plate_dz = 0;  // plate motion since the stage start
   double sigma0 = load.vertical_stress;   // effective vertical stress when the cycles start
   double u0 = 0;                          // pore pressure when the cycles start
-  double ru = 0, tau = 0, sigma_eff = load.vertical_stress, max_ru = 0, cap_pressure = 0;
+  double ru = 0, tau = 0, sigma_eff = load.vertical_stress, max_ru = 0;
   bool cycling = false, liquefied = false;
   double cycles_to_liquefaction = -1;
   DoubleAmplitude da;
@@ -180,6 +177,7 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
       // What is left of the consolidation's excess pressure is the back pressure the cycles start
       // from, as in a laboratory test: ru counts the rise above it.
       run.water->grid().seal_faces(2, cap);
+      cap_pressure->engage();
       u0 = specimen_pore_pressure(run.water->grid(), cap);
       sigma0 = load.vertical_stress - u0;
       run.diagnostics[stage.name + "/pore_pressure_at_cycle_start_pa"] = u0;
@@ -191,10 +189,9 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     const RigidGroup& g = sim.groups()[plate_group];
     tau = -g.member_force.x() / area;
     if (run.water) {
-      specimen_u = specimen_pore_pressure(run.water->grid(), cap);
-      sigma_eff = load.vertical_stress - specimen_u;
-      ru = cycling ? (specimen_u - u0) / sigma0 : 0.0;
-      cap_pressure = cycling ? pressure_below(run.water->grid(), cap) : 0.0;
+      const double u = specimen_pore_pressure(run.water->grid(), cap);
+      sigma_eff = load.vertical_stress - u;
+      ru = cycling ? (u - u0) / sigma0 : 0.0;
     } else {
       sigma_eff = soil_vertical_stress();
       ru = cycling ? 1.0 - sigma_eff / sigma0 : 0.0;
@@ -219,8 +216,7 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     displacement += g.velocity.x() * dt;
     plate_dz += g.velocity.z() * dt;
     const double fraction = load_fraction(sim.time());
-    // The pore water under the sealed cap carries its share of the vertical load.
-    g.external_force.z() = (cap_pressure - fraction * load.vertical_stress) * area;
+    g.external_force.z() = -fraction * load.vertical_stress * area;
     if (cell_pressure) cell_pressure->set_pressure(fraction * load.confining_pressure);
     if (!cycling && sim.time() >= t_cycles) start_cycles();
     if (!strain_control && cycling)
@@ -237,6 +233,11 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     }
     return liquefied && load.liquefaction.stop;
   });
+  // The stage's boundary models end with it; a later stage declares its own.
+  std::erase_if(sim.models(), [&](const std::unique_ptr<StepModel>& m) {
+    return m.get() == cell_pressure || m.get() == cap_pressure;
+  });
+  sim.models_changed();
   if (run.water) run.water->grid().clear_seals();
   const std::string key = stage.name + "/";
   run.diagnostics[key + "time_s"] = ran;

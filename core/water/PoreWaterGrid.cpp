@@ -151,8 +151,6 @@ bool PoreWaterGrid::has_neighbour(std::size_t cell, int axis, int side, std::siz
   auto c = grid_.ijk(cell);
   const int n = grid_.n[axis];
   int i = c[axis] + side;
-  const auto plane = static_cast<std::size_t>(side > 0 ? c[axis] + 1 : c[axis]);
-  if (!sealed_[axis].empty() && sealed_[axis][plane]) return false;
   if (i < 0 || i >= n) {
     if (!grid_.is_periodic(axis) || n == 1) return false;
     i = (i + n) % n;
@@ -162,14 +160,24 @@ bool PoreWaterGrid::has_neighbour(std::size_t cell, int axis, int side, std::siz
   return true;
 }
 
+bool PoreWaterGrid::is_sealed(std::size_t cell, int axis, int side) const {
+  if (sealed_[axis].empty()) return false;
+  const int i = grid_.ijk(cell)[axis];
+  return sealed_[axis][static_cast<std::size_t>(side > 0 ? i + 1 : i)];
+}
+
 void PoreWaterGrid::rebuild_topology() {
   faces_.clear();
+  carrying_faces_.clear();
   drained_faces_.clear();
   for (std::size_t a = 0; a < grid_.cell_count(); ++a) {
     const auto c = grid_.ijk(a);
     for (int d = 0; d < 3; ++d) {
       std::size_t b;
-      if (has_neighbour(a, d, +1, b)) faces_.push_back({a, b, d});
+      if (has_neighbour(a, d, +1, b)) {
+        carrying_faces_.push_back({a, b, d});
+        if (!is_sealed(a, d, +1)) faces_.push_back({a, b, d});
+      }
       if (c[d] == 0 && drained_[2 * d]) drained_faces_.push_back({a, d, -1});
       if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1]) drained_faces_.push_back({a, d, +1});
     }
@@ -224,7 +232,7 @@ void PoreWaterGrid::compute_carried_water(const ParticleArrays& particles, doubl
     if (solid_area <= 0.0) return 0.0;
     return std::min((face - solid_area) / solid_area, max_ratio) * solid_flux * dt;
   };
-  for (const Face& f : faces_) {
+  for (const Face& f : carrying_faces_) {
     const double w = carried(face_flux_.low_area[f.b][f.axis], face_flux_.low_flux[f.b][f.axis]);  // from a to b
     carried_[f.a] -= w;
     carried_[f.b] += w;
@@ -391,13 +399,13 @@ void PoreWaterGrid::face_pressure_gradients(std::vector<Vec3>& low, std::vector<
     const auto c = grid_.ijk(a);
     for (int d = 0; d < 3; ++d) {
       std::size_t b;
-      if (has_neighbour(a, d, -1, b))
-        low[a][d] = (pressure_[a] - pressure_[b]) / h;
-      else if (c[d] == 0 && drained_[2 * d])
+      if (has_neighbour(a, d, -1, b)) {
+        if (!is_sealed(a, d, -1)) low[a][d] = (pressure_[a] - pressure_[b]) / h;
+      } else if (c[d] == 0 && drained_[2 * d])
         low[a][d] = pressure_[a] / (0.5 * h);
-      if (has_neighbour(a, d, +1, b))
-        high[a][d] = (pressure_[b] - pressure_[a]) / h;
-      else if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1])
+      if (has_neighbour(a, d, +1, b)) {
+        if (!is_sealed(a, d, +1)) high[a][d] = (pressure_[b] - pressure_[a]) / h;
+      } else if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1])
         high[a][d] = -pressure_[a] / (0.5 * h);
     }
   }

@@ -82,8 +82,10 @@ class PoreWaterGrid {
   void set_drained(DomainFace face, bool drained = true);
   bool is_drained(DomainFace face) const { return drained_[static_cast<int>(face)]; }
   // An impermeable plane inside the grid (the top cap of an undrained specimen): the faces between
-  // cell layers index - 1 and index along axis pass no Darcy flow and no carried water, and give
-  // no pressure gradient. index in [1, n - 1]; clear_seals() opens them all again.
+  // cell layers index - 1 and index along axis pass no Darcy flow and give no pressure gradient.
+  // The water the grains carry still crosses it: a rigid cap moving in takes the water in its pores
+  // along, so the sealed side loses the cap's whole volume, solid and pores, as under a real cap.
+  // index in [1, n - 1]; clear_seals() opens them all again.
   void seal_faces(int axis, int index);
   void clear_seals();
   // Sources. An inflow rate [m^3/s] of water entering the cell (negative withdraws); a prescribed
@@ -147,6 +149,7 @@ class PoreWaterGrid {
   double stable_step_for(const std::vector<double>& pore) const;
   int substeps_for(double dt, double limit) const;
   bool has_neighbour(std::size_t cell, int axis, int side, std::size_t& neighbour) const;
+  bool is_sealed(std::size_t cell, int axis, int side) const;  // the face on that side is sealed
 
   CellGrid grid_;
   WaterParameters params_;
@@ -163,7 +166,8 @@ class PoreWaterGrid {
   SolidFaceFlux face_flux_;
   ParticleCellShares shares_;
   std::vector<char> prescribed_;
-  std::vector<Face> faces_;                // face-adjacent pairs, each physical face once
+  std::vector<Face> faces_;                // face-adjacent pairs that conduct, each physical face once
+  std::vector<Face> carrying_faces_;       // all face-adjacent pairs, sealed ones too: carried water
   std::vector<DrainedFace> drained_faces_;
   std::vector<double> flow_;               // scratch for the explicit update
   std::unique_ptr<ImplicitSolver> solver_;

@@ -425,10 +425,11 @@ TEST(PoreWaterGrid, SealedPlanePassesNoFlowAndGivesNoGradient) {
   EXPECT_THROW(grid.seal_faces(2, N), std::invalid_argument);
 }
 
-TEST(PoreWaterGrid, SealedPlaneCarriesNoWaterWithTheGrains) {
-  // A grain crossing a sealed plane into a closed cell takes no water with it: the cell's pressure
-  // rises by eq. (1) alone, Ew (PV_old - PV_new) / PV_old, to round-off. Unsealed, the skeleton
-  // carries water across the face with it, which raises the pressure further.
+TEST(PoreWaterGrid, SealedPlaneLetsTheGrainsCarryTheirWaterAcross) {
+  // A grain crossing a sealed plane into a closed cell with no Darcy flow (k = 0) gives the same
+  // pressure rise as with the plane open, bit for bit: the seal stops flow, not the water that
+  // moves with the grains (a cap moving in displaces its pores' water too). That rise exceeds
+  // eq. (1) for the solid alone, Ew (PV_old - PV_new) / PV_old, by the carried water.
   const double h = 0.01, Ew = 1e6, r = 0.003;
   auto pressure_rise = [&](bool sealed) {
     PoreWaterGrid grid(box(Vec3(h, h, 2 * h)), h, water(Ew, 0.0));
@@ -443,8 +444,7 @@ TEST(PoreWaterGrid, SealedPlaneCarriesNoWaterWithTheGrains) {
     grid.advance(p, dt);
     return std::pair{grid.pressure(0), Ew * (pore_before - grid.pore_volume(0)) / pore_before};
   };
-  const auto [sealed, eq1] = pressure_rise(true);
-  EXPECT_GT(eq1, 0.0);
-  EXPECT_NEAR(sealed, eq1, 1e-9 * eq1);
-  EXPECT_GT(pressure_rise(false).first, 1.5 * eq1);
+  const auto [sealed, solid_only] = pressure_rise(true);
+  EXPECT_EQ(sealed, pressure_rise(false).first);
+  EXPECT_GT(sealed, 1.5 * solid_only);
 }
