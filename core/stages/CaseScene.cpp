@@ -50,6 +50,10 @@ RunnableScene build_scene(const CaseDescription& c, const RestartState* start, i
                                     " cells, this case's has " +
                                     std::to_string(water->grid().cells().cell_count()));
       for (std::size_t cell = 0; cell < p.size(); ++cell) water->grid().set_pressure(cell, p[cell]);
+      // Without them the first step would take the restored positions as reference and lose
+      // the pore volume change of that step (results older than water/pore_volume).
+      if (start->arrays.count("water/pore_volume"))
+        water->grid().restore_pore_volume(std::get<std::vector<double>>(start->array("water/pore_volume").values));
     }
     scene.sim->add_model(std::move(water));
   }
@@ -107,7 +111,11 @@ RestartState final_state(const Simulation& sim, const PoreWaterCoupling* water) 
   const std::vector<PlaneWall>& walls = sim.walls();
   for (std::size_t w = 0; w < walls.size(); ++w)
     state.arrays["walls/" + walls[w].name + "/shear"] = StateArray::from_vectors(h.wall_shear[w], "m");
-  if (water) state.arrays["water/pressure"] = StateArray{water->grid().pressures(), 1, "Pa"};
+  if (water) {
+    state.arrays["water/pressure"] = StateArray{water->grid().pressures(), 1, "Pa"};
+    if (water->grid().has_pore_volume())
+      state.arrays["water/pore_volume"] = StateArray{water->grid().pore_volumes(), 1, "m^3"};
+  }
   return state;
 }
 

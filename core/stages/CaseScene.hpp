@@ -26,7 +26,8 @@ void apply_stage_water(PoreWaterCoupling& water, const WaterSpec& spec);
 void apply_water_sources(PoreWaterCoupling& water, const std::vector<CellSource>& sources,
                          double time_since_origin);
 
-// The state a later case continues from: particles, contact springs, pore pressures.
+// The state a later case continues from: particles, contact springs, pore pressures and the
+// last pore volumes (PV(t-1) of the next water step).
 RestartState final_state(const Simulation& sim, const PoreWaterCoupling* water);
 
 }  // namespace liqdem

@@ -8,6 +8,7 @@
 #include "core/stages/BoilingStage.hpp"
 #include "core/stages/CaseScene.hpp"
 #include "core/stages/PackingStage.hpp"
+#include "core/stages/SkemptonDiagnostics.hpp"
 #include "core/stages/TorsionShearStage.hpp"
 
 namespace liqdem {
@@ -34,6 +35,7 @@ void run_stage(StageRun& run, const StageSpec& stage) {
         else run_hold_stage(run, stage);
       },
       stage.loading);
+  if (run.water) record_skempton_B(run, stage.name);
 }
 
 }  // namespace

@@ -10,9 +10,8 @@ PoreWaterCoupling::PoreWaterCoupling(PoreWaterGrid grid, const PoreWaterCoupling
 
 void PoreWaterCoupling::add_forces(StepContext& ctx) {
   ParticleArrays& particles = ctx.particles;
-  if (!started_) {
+  if (!grid_.has_pore_volume()) {
     grid_.reset_pore_volume(particles);
-    started_ = true;
   } else {
     grid_.advance(particles, ctx.dt);
   }

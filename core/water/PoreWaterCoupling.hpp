@@ -20,8 +20,9 @@ class PoreWaterCoupling : public StepModel {
 
   std::string name() const override { return "pore_water"; }
 
-  // First call: takes the current pore volumes as reference (no pressure change). Later calls:
-  // advances the water by ctx.dt to the particles' positions. Then adds to every particle
+  // While the grid has no pore volumes yet (neither reset nor restored): takes the current ones
+  // as reference (no pressure change). Otherwise advances the water by ctx.dt to the particles'
+  // positions. Then adds to every particle
   //   seepage  -gradP(x_p) * sum_c v_pc factor_c  (v_pc: its exact volume in cell c), and
   //   buoyancy -rho_w * (its volume in the grid) * g, rho_w = gamma_w / |g|.
   void add_forces(StepContext& ctx) override;
@@ -42,7 +43,6 @@ class PoreWaterCoupling : public StepModel {
  private:
   PoreWaterGrid grid_;
   PoreWaterCouplingOptions options_;
-  bool started_ = false;
   // Pressure gradient at x: component d linear along d between the two face gradients of the
   // cell holding x, bilinear across d between cell centres. Continuous, exact for a linear P,
   // and, unlike a cell-centred central difference, not blind to odd-even pressure modes.

@@ -178,6 +178,23 @@ void PoreWaterGrid::reset_pore_volume(const ParticleArrays& particles) {
   have_pore_volume_ = true;
 }
 
+void PoreWaterGrid::restore_pore_volume(const std::vector<double>& pore) {
+  if (pore.size() != grid_.cell_count())
+    throw std::invalid_argument("water: restoring " + std::to_string(pore.size()) + " pore volumes on a grid of " +
+                                std::to_string(grid_.cell_count()) + " cells");
+  const double cell = grid_.cell_volume();
+  for (std::size_t a = 0; a < pore.size(); ++a)
+    if (!(pore[a] > 0.0 && pore[a] <= cell)) {
+      std::ostringstream msg;
+      msg << "water: restored pore volume of " << cell_name(grid_, a) << " is " << pore[a]
+          << " m^3, expected in (0, " << cell << "] m^3 (the cell volume)";
+      throw std::invalid_argument(msg.str());
+    }
+  pore_ = pore;
+  for (std::size_t a = 0; a < pore.size(); ++a) solid_[a] = cell - pore_[a];
+  have_pore_volume_ = true;
+}
+
 void PoreWaterGrid::advance(const ParticleArrays& particles, double dt) {
   if (!have_pore_volume_) throw std::logic_error("PoreWaterGrid::advance called before reset_pore_volume");
   require(std::isfinite(dt) && dt > 0.0, "time step", dt, "a finite value > 0 s");

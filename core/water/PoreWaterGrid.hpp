@@ -93,6 +93,11 @@ class PoreWaterGrid {
   // Solid and pore volumes from the particles, taken as the reference PV(t-1) without any pressure
   // change (start of a run, or particles added/removed). Throws if a cell has no pore volume.
   void reset_pore_volume(const ParticleArrays& particles);
+  // Continuing a run: the pore volumes of its last step (pore_volumes()) become PV(t-1), so the
+  // next advance() is the one the uninterrupted run would take. Throws std::invalid_argument if
+  // the count differs from the grid's cells or a volume is not in (0, cell volume].
+  void restore_pore_volume(const std::vector<double>& pore);
+  bool has_pore_volume() const { return have_pore_volume_; }
   // One water step of length dt to the particles' current positions (their velocities give the
   // water the skeleton carries): eq. (1) for the pore volume change, Darcy flow, sources. Throws std::runtime_error if the explicit update would need more
   // than the allowed sub-steps (message gives the stable step), or if a cell loses all pore volume.
@@ -110,6 +115,7 @@ class PoreWaterGrid {
   const std::vector<double>& pressures() const { return pressure_; }
   double solid_volume(std::size_t cell) const { return solid_[cell]; }
   double pore_volume(std::size_t cell) const { return pore_[cell]; }
+  const std::vector<double>& pore_volumes() const { return pore_; }
   double porosity(std::size_t cell) const { return pore_[cell] / grid_.cell_volume(); }
   // PV / V_solid; +infinity for a cell without solid.
   double void_ratio(std::size_t cell) const;

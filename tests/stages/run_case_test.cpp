@@ -2,13 +2,17 @@
 // the torsion stage's measurements obey what its loading imposes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "core/output/ResultReader.hpp"
 #include "core/scene/CaseDescription.hpp"
 #include "core/scene/CaseRun.hpp"
+#include "core/stages/ElementTyping.hpp"
+#include "core/water/SkeletonBulkModulus.hpp"
 
 namespace liqdem {
 namespace {
@@ -35,42 +39,112 @@ nlohmann::json hold_stage(double time) {
 
 // Packing 0.02 s then holding 0.005 s in one case, or the same hold started from the packing
 // result: the final states must agree bit for bit, which needs the clock, the forces and the
-// contact springs all restored.
-TEST(RunCase, ContinuingFromAResultEqualsTheUninterruptedRun) {
-  nlohmann::json pack = test_case("packing_small.json");
+// contact springs all restored, and with water the pore pressures and the last pore volumes
+// (the next water step's PV(t-1)).
+void expect_continuation_is_exact(nlohmann::json pack, const std::string& tag) {
   pack["stages"][0]["end"] = {{"time", 0.02}};
-  // Dry: the pore-water grid does not yet store its last pore volumes in the result, so a
-  // continued wet run matches only to round-off of the first water step.
-  pack["scene"].erase("water");
-  pack["stages"][0].erase("water");
-  pack["stages"][0]["records"].erase("cell_series");
-  pack["stages"][0]["records"].erase("cells");
   nlohmann::json whole = pack;
   whole["stages"].push_back(hold_stage(0.005));
   RunOptions o;
-  o.result_file = scratch("whole.h5");
+  o.result_file = scratch(tag + "_whole.h5");
   run_case(whole, o);
-  fs::remove_all(scratch("fresh"));
-  o.result_file = scratch("fresh") / "pack.h5";  // a folder that does not exist yet is made
+  fs::remove_all(scratch(tag + "_fresh"));
+  o.result_file = scratch(tag + "_fresh") / "pack.h5";  // a folder that does not exist yet is made
   run_case(pack, o);
 
   nlohmann::json rest = pack;
   rest["scene"]["particles"].erase("lattice");
   rest["scene"]["particles"].erase("radius");
   rest["scene"]["particles"].erase("seed");
-  rest["start_from"] = {{"result", (scratch("fresh") / "pack.h5").string()}};
+  rest["start_from"] = {{"result", (scratch(tag + "_fresh") / "pack.h5").string()}};
   rest["stages"] = nlohmann::json::array({hold_stage(0.005)});
-  o.result_file = scratch("rest.h5");
+  o.result_file = scratch(tag + "_rest.h5");
   const RunSummary s = run_case(rest, o);
   EXPECT_GT(s.steps, 0);
 
-  const RestartState a = ResultReader(scratch("whole.h5")).final_state();
-  const RestartState b = ResultReader(scratch("rest.h5")).final_state();
+  const RestartState a = ResultReader(scratch(tag + "_whole.h5")).final_state();
+  const RestartState b = ResultReader(scratch(tag + "_rest.h5")).final_state();
   EXPECT_DOUBLE_EQ(a.time, b.time);
   EXPECT_EQ(a.step, b.step);
   EXPECT_EQ(a.particles.position, b.particles.position);
   EXPECT_EQ(a.particles.velocity, b.particles.velocity);
   EXPECT_EQ(a.array("contacts/shear"), b.array("contacts/shear"));
+  if (pack["scene"].contains("water")) {
+    EXPECT_EQ(a.array("water/pressure"), b.array("water/pressure"));
+    EXPECT_EQ(a.array("water/pore_volume"), b.array("water/pore_volume"));
+  }
+}
+
+TEST(RunCase, ContinuingADryRunEqualsTheUninterruptedRun) {
+  nlohmann::json pack = test_case("packing_small.json");
+  pack["scene"].erase("water");
+  pack["stages"][0].erase("water");
+  pack["stages"][0]["records"].erase("cell_series");
+  pack["stages"][0]["records"].erase("cells");
+  expect_continuation_is_exact(pack, "dry");
+}
+
+TEST(RunCase, ContinuingAWetRunEqualsTheUninterruptedRun) {
+  // The packing stage's small Ew and large k, then the scene's (Ew 2.2e8 Pa, k 1e-7 m/s) in the
+  // hold: the water state crosses the restart with a parameter change and live pressures.
+  nlohmann::json pack = test_case("packing_small.json");
+  expect_continuation_is_exact(pack, "wet");
+  const RestartState b = ResultReader(scratch("wet_rest.h5")).final_state();
+  const auto& p = std::get<std::vector<double>>(b.array("water/pressure").values);
+  EXPECT_TRUE(std::any_of(p.begin(), p.end(), [](double v) { return v != 0.0; })) << "the test needs live pressures";
+}
+
+// Every wet stage reports how undrained it was. The packing stage packs with a small Ew, 2e5 Pa,
+// as the paper does: against the packed skeleton's bulk modulus (measured ~1e6 Pa from its
+// contacts) B is well below 1, the packing is not undrained. The hold after it runs with the
+// scene's Ew (2.2e8 Pa) and must report B near 1. So that the test is fast, four layers of grains
+// (192) start with gaps of at most 0.3 mm (radii 0.9 .. 1.1 mm, spacing 2.3 mm) and pack for
+// 0.1 s.
+TEST(RunCase, WetStagesReportSkemptonsB) {
+  nlohmann::json whole = test_case("packing_small.json");
+  auto& particles = whole["scene"]["particles"];
+  particles["lattice"]["counts"] = {8, 6, 4};
+  particles["lattice"]["spacing"] = 0.0023;
+  particles["radius"] = {{"median", 0.001}, {"log_std", 0.05}, {"clip", {0.0009, 0.0011}}};
+  whole["stages"][0]["end"] = {{"time", 0.1}};
+  whole["stages"][0]["water"]["bulk_modulus"] = 2e5;
+  whole["stages"].push_back(hold_stage(0.002));
+  RunOptions o;
+  o.result_file = scratch("skempton.h5");
+  run_case(whole, o);
+  const ResultReader result(o.result_file);
+  const auto diagnostics = result.diagnostics();
+  auto value = [&](const std::string& key) {
+    const auto found = diagnostics.find(key);
+    if (found == diagnostics.end()) throw std::out_of_range("no diagnostic " + key);
+    return std::get<double>(found->second);
+  };
+  for (const std::string stage : {"pack", "hold"}) {
+    const double B = value(stage + "/skempton_B"), K = value(stage + "/skeleton_bulk_modulus_pa");
+    const double n = value(stage + "/bed_porosity"), Ew = value(stage + "/water_bulk_modulus_pa");
+    std::printf("%s: B = %.4f (K = %.4g Pa, n = %.4f, Ew = %.3g Pa)\n", stage.c_str(), B, K, n, Ew);
+    EXPECT_GT(K, 0.0) << stage;
+    // Skempton's formula for the reported values; round-off only.
+    EXPECT_NEAR(B, 1 / (1 + n * K / Ew), 1e-12) << stage;
+  }
+  EXPECT_EQ(value("pack/water_bulk_modulus_pa"), 2e5);
+  EXPECT_EQ(value("hold/water_bulk_modulus_pa"), 2.2e8);
+  EXPECT_LT(value("pack/skempton_B"), 0.5);
+  EXPECT_GT(value("hold/skempton_B"), 0.99);
+
+  // The reported modulus is that of the run's own contacts: recomputed from the final state
+  // (the end of the hold) with a fresh neighbour list. The list's skin does not matter (only
+  // touching pairs count), so the two agree to round-off of the summation order.
+  const CaseDescription c = parse_case(whole);
+  RestartState final = result.final_state();
+  NeighbourList neighbours(0.1e-3);
+  neighbours.build(final.particles, c.scene.domain.box);
+  ContactLaw law(c.scene.contact);
+  law.prepare(final.particles);
+  const Domain& box = c.scene.domain.box;
+  const double volume = box.size().x() * box.size().y() * bed_height(final.particles, box.lo.z());
+  const double K = skeleton_bulk_modulus(final.particles, neighbours, law, box.length_x(), volume);
+  EXPECT_NEAR(value("hold/skeleton_bulk_modulus_pa"), K, 1e-9 * K);
 }
 
 // Dry constant-volume cycles in strain control: the imposed shear strain has double amplitude

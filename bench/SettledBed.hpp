@@ -1,0 +1,31 @@
+#pragma once
+// The settled bed the benchmarks time: the peers' packing case (../shared/peers), N log-normal
+// spheres (median 1 mm, sigma 0.25, clip [0.6, 1.6] mm, 2650 kg/m3) deposited in a box Lx = Ly =
+// 20 mm sqrt(N / 1000), periodic in x, walls in y, floor at z = 0. Shared by liqdem_packing_bench
+// and liqdem_water_bench.
+#include <filesystem>
+
+#include "core/geometry/Domain.hpp"
+#include "core/geometry/ParticleArrays.hpp"
+#include "core/integration/Simulation.hpp"
+
+namespace liqdem::bench {
+
+inline constexpr double kDensity = 2650, kTimeStep = 3e-6, kSettledVrms = 1e-3;
+
+struct Bed {
+  Domain domain;
+  ParticleArrays particles;
+};
+
+// The peers' contact parameters (restitution 0.5, friction 0.5, ks = kn).
+ContactParameters peer_contact();
+
+// The bed's box with walls y_lo, y_hi and base, the peers' step (kTimeStep) and skin.
+Simulation make_simulation(const Bed& bed, int threads);
+
+// Deposited until the rms speed falls below kSettledVrms, cached in cache_dir as
+// settled_bed_<n>.bin so later runs time the same bed without depositing again.
+Bed settled_bed(std::size_t n, const std::filesystem::path& cache_dir);
+
+}  // namespace liqdem::bench

@@ -1,0 +1,143 @@
+// Pore-water benchmark (issue 3): the coupled step against the dry step on the same settled bed
+// (bench/SettledBed: periodic x, walls in y, floor; by default four copies of the 5,000-grain bed,
+// see tiled_bed), water cells of about five median diameters
+// over the bed, for the explicit and the implicit water update. Prints particle-steps per second
+// and the coupled / dry cost ratios (goal: at most 1.3). All three run at the same step, the
+// coupled run's default (half its stable limit, which includes the water's added stiffness).
+// Runs are interleaved and repeated; the best of each is kept (the machine is shared).
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "bench/SettledBed.hpp"
+#include "core/water/PoreWaterCoupling.hpp"
+
+using namespace liqdem;
+using namespace liqdem::bench;
+
+namespace {
+
+constexpr double kMedianDiameter = 2e-3;  // m, the peers' bed
+
+struct WaterSetup {
+  Domain domain;  // the bed's x-y extent, from the floor to one cell above the highest grain
+  double cell = 0;
+  WaterParameters parameters;
+};
+
+WaterSetup water_over(const Bed& bed, double cell_diameters, double Ew, double k) {
+  WaterSetup w;
+  const Vec3 size = bed.domain.size();
+  const int across = std::max(1, static_cast<int>(std::lround(size.x() / (cell_diameters * kMedianDiameter))));
+  w.cell = size.x() / across;
+  double top = bed.domain.lo.z();
+  for (std::size_t i = 0; i < bed.particles.size(); ++i)
+    top = std::max(top, bed.particles.position[i].z() + bed.particles.radius[i]);
+  const int up = static_cast<int>(std::ceil((top - bed.domain.lo.z()) / w.cell)) + 1;
+  w.domain = Domain{bed.domain.lo, Vec3(bed.domain.hi.x(), bed.domain.hi.y(), bed.domain.lo.z() + up * w.cell),
+                    bed.domain.periodic_x};
+  w.parameters = {Ew, k, 9810.0};
+  return w;
+}
+
+// The settled bed of tiles x tiles copies of the packing bench's bed of n / tiles^2 grains side by
+// side in x-y: its box is that of the n-grain bed (Lx = Ly = 20 mm sqrt(n / 1000)). Depositing
+// 20,000 grains takes hours on the shared two-core machine; 5,000 take minutes (and are cached).
+// The copies meet at the planes of the walls they lay against, so no two grains overlap.
+Bed tiled_bed(std::size_t n, int tiles, const std::string& cache) {
+  const std::size_t per_tile = n / (static_cast<std::size_t>(tiles) * tiles);
+  if (per_tile * tiles * tiles != n)
+    throw std::invalid_argument("--particles " + std::to_string(n) + " is not divisible by tiles^2 = " +
+                                std::to_string(tiles * tiles));
+  const Bed tile = settled_bed(per_tile, cache);
+  const Vec3 size = tile.domain.size();
+  Bed bed;
+  bed.domain = Domain{tile.domain.lo, tile.domain.lo + Vec3(tiles * size.x(), tiles * size.y(), size.z()), true};
+  for (int j = 0; j < tiles; ++j)
+    for (int i = 0; i < tiles; ++i)
+      for (std::size_t p = 0; p < tile.particles.size(); ++p)
+        bed.particles.add(tile.particles.position[p] + Vec3(i * size.x(), j * size.y(), 0), tile.particles.radius[p],
+                          kDensity);
+  return bed;
+}
+
+enum class Run { Dry, Explicit, Implicit };
+
+Simulation make_run(const Bed& bed, const WaterSetup& w, Run run, int threads, double dt) {
+  Simulation sim = make_simulation(bed, threads);
+  if (run != Run::Dry) {
+    PoreWaterGrid grid(w.domain, w.cell, w.parameters, run == Run::Explicit ? WaterUpdate::Explicit : WaterUpdate::Implicit);
+    grid.set_drained(DomainFace::ZHigh);
+    sim.add_model(std::make_unique<PoreWaterCoupling>(std::move(grid)));
+  }
+  sim.set_time_step(dt);
+  return sim;
+}
+
+double particle_steps_per_second(Simulation& sim, long long warm, long long steps) {
+  sim.run(warm);  // lists built, history warmed, water started, caches hot
+  const auto start = std::chrono::steady_clock::now();
+  sim.run(steps);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return static_cast<double>(sim.particles().size()) * steps / s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"liqdem pore-water benchmark: coupled against dry step on a settled bed"};
+  std::size_t n = 20000;
+  long long steps = 1000, warm = 200;
+  int repeats = 3, threads = 1, tiles = 2;
+  double cell_diameters = 5, Ew = 2e6, k = 0.1;
+  std::string cache = "bench-cache";
+  app.add_option("--particles", n, "particles in the settled bed");
+  app.add_option("--steps", steps, "timed steps per run")->check(CLI::PositiveNumber);
+  app.add_option("--repeats", repeats, "interleaved repeats (best kept)")->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads, "threads")->check(CLI::PositiveNumber);
+  app.add_option("--cell", cell_diameters, "water cell edge in median diameters")->check(CLI::PositiveNumber);
+  app.add_option("--ew", Ew, "water bulk modulus Ew [Pa]")->check(CLI::PositiveNumber);
+  app.add_option("--k", k, "permeability [m/s]")->check(CLI::NonNegativeNumber);
+  app.add_option("--tiles", tiles, "the bed is tiles x tiles copies of a settled bed of particles / tiles^2")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--cache", cache, "folder for settled beds");
+  CLI11_PARSE(app, argc, argv);
+
+  const Bed bed = tiles == 1 ? settled_bed(n, cache) : tiled_bed(n, tiles, cache);
+  const WaterSetup w = water_over(bed, cell_diameters, Ew, k);
+  double dt = 0;
+  int substeps = 0;
+  {
+    Simulation probe = make_run(bed, w, Run::Explicit, threads, 0.0);
+    dt = probe.time_step();
+    probe.step();
+    probe.step();
+    substeps = dynamic_cast<PoreWaterCoupling&>(*probe.models().front()).grid().explicit_substeps(dt);
+  }
+  PoreWaterGrid shape(w.domain, w.cell, w.parameters);
+  const auto cells = shape.cells().n;
+  std::printf("N=%zu, %d thread(s), cells %d x %d x %d of %.3g mm (%.2f median diameters), Ew %.3g Pa, k %.3g m/s\n",
+              bed.particles.size(), threads, cells[0], cells[1], cells[2], 1e3 * w.cell, w.cell / kMedianDiameter, Ew,
+              k);
+  std::printf("dt %.3g s for all runs (the coupled default; dry alone would take %.3g s); explicit sub-steps %d\n", dt,
+              kTimeStep, substeps);
+
+  const char* names[3] = {"dry", "coupled-explicit", "coupled-implicit"};
+  double best[3] = {0, 0, 0};
+  for (int r = 0; r < repeats; ++r)
+    for (int run = 0; run < 3; ++run) {
+      Simulation sim = make_run(bed, w, static_cast<Run>(run), threads, dt);
+      const double psps = particle_steps_per_second(sim, warm, steps);
+      best[run] = std::max(best[run], psps);
+      std::printf("  repeat %d %-17s %12.4e particle-steps/s\n", r + 1, names[run], psps);
+    }
+  std::printf("\n%-17s %14s %14s\n", "run", "psps (best)", "cost / dry");
+  for (int run = 0; run < 3; ++run) std::printf("%-17s %14.4e %14.3f\n", names[run], best[run], best[0] / best[run]);
+  return 0;
+}
