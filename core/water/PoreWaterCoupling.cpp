@@ -10,6 +10,7 @@ PoreWaterCoupling::PoreWaterCoupling(PoreWaterGrid grid, const PoreWaterCoupling
 
 void PoreWaterCoupling::add_forces(StepContext& ctx) {
   ParticleArrays& particles = ctx.particles;
+  grid_.set_threads(ctx.threads);
   if (!grid_.has_pore_volume()) {
     grid_.reset_pore_volume(particles);
   } else {
@@ -53,19 +54,18 @@ AxisPosition axis_position(const CellGrid& grid, int axis, double x) {
   const int n = grid.n[axis];
   const double u = (x - grid.lo[axis]) * grid.inv_h;
   AxisPosition a;
-  a.cell = static_cast<int>(std::floor(u));
+  a.cell = detail::floor_to_int(u);
   a.across = u - a.cell;
-  const int below = static_cast<int>(std::floor(u - 0.5));
+  const int below = detail::floor_to_int(u - 0.5);
   const double t = u - 0.5 - below;
   a.centre[0] = below;
   a.centre[1] = below + 1;
   a.weight[0] = 1.0 - t;
   a.weight[1] = t;
   if (grid.is_periodic(axis)) {
-    auto wrap = [n](int i) { return ((i % n) + n) % n; };
-    a.cell = wrap(a.cell);
-    a.centre[0] = wrap(a.centre[0]);
-    a.centre[1] = wrap(a.centre[1]);
+    a.cell = detail::wrap_index(a.cell, n);
+    a.centre[0] = detail::wrap_index(a.centre[0], n);
+    a.centre[1] = detail::wrap_index(a.centre[1], n);
     return a;
   }
   if (a.cell < 0) {

@@ -160,7 +160,7 @@ void PoreWaterGrid::rebuild_topology() {
 }
 
 void PoreWaterGrid::compute_pore_volume(const ParticleArrays& particles) {
-  accumulate_solid_volume(grid_, particles, solid_, shares_);
+  accumulate_solid_volume(grid_, particles, solid_, shares_, threads_);
   const double cell = grid_.cell_volume();
   for (std::size_t a = 0; a < grid_.cell_count(); ++a) {
     pore_[a] = cell - solid_[a];
@@ -216,7 +216,7 @@ void PoreWaterGrid::compute_carried_water(const ParticleArrays& particles, doubl
   const std::size_t n = grid_.cell_count();
   carried_.assign(n, 0.0);
   if (transport_ == WaterTransport::FixedCells) return;
-  accumulate_solid_face_flux(grid_, particles, dt, face_flux_);
+  accumulate_solid_face_flux(grid_, particles, dt, face_flux_, threads_);
   const double face = grid_.h * grid_.h;
   const double max_ratio = porosity_cap_ / (1.0 - porosity_cap_);
   auto carried = [&](double solid_area, double solid_flux) {

@@ -1,6 +1,7 @@
 #pragma once
 // Pore water on cubic cells: eq. (1) of Meguro & Ravichandran, dP = (PV(t-1) - PV(t)) / PV(t-1) * Ew,
 // plus Darcy flow q = k A (dP / gamma_w) / h between face-adjacent cells. See docs/water.md.
+#include <algorithm>
 #include <cstddef>
 #include <limits>
 #include <memory>
@@ -75,6 +76,9 @@ class PoreWaterGrid {
   // this porosity (default 0.6).
   void set_skeleton_porosity_cap(double porosity);
   double skeleton_porosity_cap() const { return porosity_cap_; }
+  // OpenMP threads for the per-particle volumes and face sections (default 1); the results do
+  // not depend on it.
+  void set_threads(int threads) { threads_ = std::max(threads, 1); }
   // Largest number of explicit sub-steps per advance() before it refuses (default 100).
   void set_max_explicit_substeps(int n);
   // Faces are impermeable unless drained (P = 0 on the face, half a cell from the last centre).
@@ -155,6 +159,7 @@ class PoreWaterGrid {
   WaterTransport transport_ = WaterTransport::WithSkeleton;
   double porosity_cap_ = 0.6;
   int max_explicit_substeps_ = 100;
+  int threads_ = 1;
   bool drained_[6] = {false, false, false, false, false, false};
   bool have_pore_volume_ = false;
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <omp.h>
+
 namespace liqdem {
 namespace {
 
@@ -26,17 +28,40 @@ double disc_quadrant_area(double rho, double a, double b) {
   return factor * disc_corner_area(rho, a, b);
 }
 
-void accumulate_solid_face_flux(const CellGrid& grid, const ParticleArrays& particles, double dt, SolidFaceFlux& flux) {
+void accumulate_solid_face_flux(const CellGrid& grid, const ParticleArrays& particles, double dt, SolidFaceFlux& flux,
+                                int threads) {
   for (auto* v : {&flux.low_area, &flux.low_flux, &flux.high_boundary_area, &flux.high_boundary_flux})
     v->assign(grid.cell_count(), Vec3::Zero());
-  for (std::size_t p = 0; p < particles.size(); ++p) {
-    const Vec3& v = particles.velocity[p];
-    for_each_face_section(grid, particles.position[p] - 0.5 * dt * v, particles.radius[p],
-                          [&](int axis, std::size_t cell, bool high_boundary, double area) {
-                            (high_boundary ? flux.high_boundary_area : flux.low_area)[cell][axis] += area;
-                            (high_boundary ? flux.high_boundary_flux : flux.low_flux)[cell][axis] += area * v[axis];
-                          });
+  // Each thread lists the sections of a contiguous range of particles; the lists are summed in
+  // particle order, as a single thread would.
+  struct Section {
+    std::size_t cell;
+    int axis;
+    bool high_boundary;
+    double area, flux;
+  };
+  const std::size_t n = particles.size();
+  std::vector<const std::vector<Section>*> parts(static_cast<std::size_t>(std::max(threads, 1)), nullptr);
+#pragma omp parallel num_threads(std::max(threads, 1))
+  {
+    static thread_local std::vector<Section> part;
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
+    part.clear();
+    for (std::size_t p = n * t / T; p < n * (t + 1) / T; ++p) {
+      const Vec3& v = particles.velocity[p];
+      for_each_face_section(grid, particles.position[p] - 0.5 * dt * v, particles.radius[p],
+                            [&](int axis, std::size_t cell, bool high_boundary, double area) {
+                              part.push_back({cell, axis, high_boundary, area, area * v[axis]});
+                            });
+    }
+    parts[t] = &part;
   }
+  for (const std::vector<Section>* part : parts)
+    if (part)
+      for (const Section& s : *part) {
+        (s.high_boundary ? flux.high_boundary_area : flux.low_area)[s.cell][s.axis] += s.area;
+        (s.high_boundary ? flux.high_boundary_flux : flux.low_flux)[s.cell][s.axis] += s.flux;
+      }
 }
 
 }  // namespace liqdem

@@ -29,7 +29,9 @@ struct SolidFaceFlux {
 
 // Sections are taken at the mid-step positions x - v dt / 2 (positions are at the end of the
 // step, velocities at its middle), so area x velocity x dt is the volume swept to second order.
-void accumulate_solid_face_flux(const CellGrid& grid, const ParticleArrays& particles, double dt, SolidFaceFlux& flux);
+// Shared out among `threads` OpenMP threads; the same bits for any number of them.
+void accumulate_solid_face_flux(const CellGrid& grid, const ParticleArrays& particles, double dt, SolidFaceFlux& flux,
+                                int threads = 1);
 
 }  // namespace liqdem
 

@@ -3,15 +3,21 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/water/SolidVolumeInCell.hpp"
+
 namespace liqdem {
 
 template <class Section>
 void for_each_face_section(const CellGrid& grid, const Vec3& centre, double r, Section&& section) {
-  auto wrap = [](int i, int n) { return ((i % n) + n) % n; };
+  const auto wrap_or_clamp = [&](int axis, int& lo, int& hi) {
+    if (grid.is_periodic(axis)) return;
+    lo = std::max(lo, 0);
+    hi = std::min(hi, grid.n[axis] - 1);
+  };
   for (int d = 0; d < 3; ++d) {
     const double u = (centre[d] - grid.lo[d]) * grid.inv_h;
-    int first = static_cast<int>(std::floor(u - r * grid.inv_h)) + 1;  // planes strictly inside the sphere
-    int last = static_cast<int>(std::floor(u + r * grid.inv_h));
+    int first = detail::floor_to_int(u - r * grid.inv_h) + 1;  // planes strictly inside the sphere
+    int last = detail::floor_to_int(u + r * grid.inv_h);
     if (!grid.is_periodic(d)) {
       first = std::max(first, 0);
       last = std::min(last, grid.n[d]);
@@ -23,29 +29,28 @@ void for_each_face_section(const CellGrid& grid, const Vec3& centre, double r, S
       if (rho2 <= 0.0) continue;
       const double rho = std::sqrt(rho2);
       // Squares of the plane the disc covers, along e1 and e2.
-      int lo1 = static_cast<int>(std::floor((centre[e1] - rho - grid.lo[e1]) * grid.inv_h));
-      int hi1 = static_cast<int>(std::floor((centre[e1] + rho - grid.lo[e1]) * grid.inv_h));
-      int lo2 = static_cast<int>(std::floor((centre[e2] - rho - grid.lo[e2]) * grid.inv_h));
-      int hi2 = static_cast<int>(std::floor((centre[e2] + rho - grid.lo[e2]) * grid.inv_h));
-      if (!grid.is_periodic(e1)) {
-        lo1 = std::max(lo1, 0);
-        hi1 = std::min(hi1, grid.n[e1] - 1);
-      }
-      if (!grid.is_periodic(e2)) {
-        lo2 = std::max(lo2, 0);
-        hi2 = std::min(hi2, grid.n[e2] - 1);
-      }
+      int lo1 = detail::floor_to_int((centre[e1] - rho - grid.lo[e1]) * grid.inv_h);
+      int hi1 = detail::floor_to_int((centre[e1] + rho - grid.lo[e1]) * grid.inv_h);
+      int lo2 = detail::floor_to_int((centre[e2] - rho - grid.lo[e2]) * grid.inv_h);
+      int hi2 = detail::floor_to_int((centre[e2] + rho - grid.lo[e2]) * grid.inv_h);
+      // Most discs lie inside one square: their whole area, no quadrant terms.
+      const bool one_square = lo1 == hi1 && lo2 == hi2;
+      wrap_or_clamp(e1, lo1, hi1);
+      wrap_or_clamp(e2, lo2, hi2);
       const bool high_boundary = !grid.is_periodic(d) && m == grid.n[d];
       int ijk[3];
-      ijk[d] = grid.is_periodic(d) ? wrap(m, grid.n[d]) : (high_boundary ? m - 1 : m);
+      ijk[d] = grid.is_periodic(d) ? detail::wrap_index(m, grid.n[d]) : (high_boundary ? m - 1 : m);
       for (int j = lo2; j <= hi2; ++j)
         for (int i = lo1; i <= hi1; ++i) {
-          const double a0 = grid.lo[e1] + i * grid.h - centre[e1], a1 = a0 + grid.h;
-          const double b0 = grid.lo[e2] + j * grid.h - centre[e2], b1 = b0 + grid.h;
-          const double area = disc_quadrant_area(rho, a0, b0) - disc_quadrant_area(rho, a1, b0) -
-                              disc_quadrant_area(rho, a0, b1) + disc_quadrant_area(rho, a1, b1);
-          ijk[e1] = grid.is_periodic(e1) ? wrap(i, grid.n[e1]) : i;
-          ijk[e2] = grid.is_periodic(e2) ? wrap(j, grid.n[e2]) : j;
+          double area = std::numbers::pi * rho2;
+          if (!one_square) {
+            const double a0 = grid.lo[e1] + i * grid.h - centre[e1], a1 = a0 + grid.h;
+            const double b0 = grid.lo[e2] + j * grid.h - centre[e2], b1 = b0 + grid.h;
+            area = disc_quadrant_area(rho, a0, b0) - disc_quadrant_area(rho, a1, b0) - disc_quadrant_area(rho, a0, b1) +
+                   disc_quadrant_area(rho, a1, b1);
+          }
+          ijk[e1] = grid.is_periodic(e1) ? detail::wrap_index(i, grid.n[e1]) : i;
+          ijk[e2] = grid.is_periodic(e2) ? detail::wrap_index(j, grid.n[e2]) : j;
           section(d, grid.index(ijk[0], ijk[1], ijk[2]), high_boundary, area);
         }
     }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <omp.h>
+
 namespace liqdem {
 namespace {
 
@@ -72,20 +74,42 @@ double sphere_box_volume(const Vec3& centre, double r, const Vec3& lo, const Vec
 }
 
 void accumulate_solid_volume(const CellGrid& grid, const ParticleArrays& particles, std::vector<double>& cell_solid,
-                             ParticleCellShares& shares) {
+                             ParticleCellShares& shares, int threads) {
+  const std::size_t n = particles.size();
   cell_solid.assign(grid.cell_count(), 0.0);
-  shares.offset.resize(particles.size() + 1);
+  shares.offset.assign(n + 1, 0);
+  // Each thread lists the shares of a contiguous range of particles; the lists are joined in
+  // order. Thread-local so that their storage is kept from step to step.
+  struct Part {
+    std::vector<std::size_t> cell;
+    std::vector<double> volume;
+  };
+  std::vector<const Part*> parts(static_cast<std::size_t>(std::max(threads, 1)), nullptr);
+#pragma omp parallel num_threads(std::max(threads, 1))
+  {
+    static thread_local Part part;
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
+    part.cell.clear();
+    part.volume.clear();
+    for (std::size_t p = n * t / T; p < n * (t + 1) / T; ++p) {
+      const std::size_t before = part.cell.size();
+      for_each_cell_share(grid, particles.position[p], particles.radius[p], [&](std::size_t cell, double v) {
+        part.cell.push_back(cell);
+        part.volume.push_back(v);
+      });
+      shares.offset[p + 1] = part.cell.size() - before;
+    }
+    parts[t] = &part;
+  }
+  for (std::size_t p = 0; p < n; ++p) shares.offset[p + 1] += shares.offset[p];
   shares.cell.clear();
   shares.volume.clear();
-  shares.offset[0] = 0;
-  for (std::size_t p = 0; p < particles.size(); ++p) {
-    for_each_cell_share(grid, particles.position[p], particles.radius[p], [&](std::size_t cell, double v) {
-      cell_solid[cell] += v;
-      shares.cell.push_back(cell);
-      shares.volume.push_back(v);
-    });
-    shares.offset[p + 1] = shares.cell.size();
-  }
+  for (const Part* part : parts)
+    if (part) {
+      shares.cell.insert(shares.cell.end(), part->cell.begin(), part->cell.end());
+      shares.volume.insert(shares.volume.end(), part->volume.begin(), part->volume.end());
+    }
+  for (std::size_t e = 0; e < shares.cell.size(); ++e) cell_solid[shares.cell[e]] += shares.volume[e];
 }
 
 }  // namespace liqdem

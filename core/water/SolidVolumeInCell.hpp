@@ -42,9 +42,10 @@ struct ParticleCellShares {
 };
 
 // Solid volume per cell of all particles (cell_solid is resized to grid.cell_count()) and the
-// shares of every particle.
+// shares of every particle. The particles are shared out among `threads` OpenMP threads; the
+// result is the same bits for any number of threads (the cell sums run in particle order).
 void accumulate_solid_volume(const CellGrid& grid, const ParticleArrays& particles, std::vector<double>& cell_solid,
-                             ParticleCellShares& shares);
+                             ParticleCellShares& shares, int threads = 1);
 
 namespace detail {
 
@@ -85,6 +86,14 @@ inline void axis_cuts(const CellGrid& grid, int axis, double centre, double r, i
   for (int m = 0; m <= cuts.count; ++m) cuts.offset[m] = grid.lo[axis] + (first + m) * grid.h - centre;
   if (cuts.offset.front() <= -r) cuts.offset.front() = -inf;
   if (cuts.offset.back() >= r) cuts.offset.back() = inf;
+}
+
+// Volume of the sphere (radius r, volume v) above the plane x = t, |t| < r: the cap
+// pi/3 (r - |t|)^2 (2 r + |t|) beyond |t|, or the rest of the sphere for t < 0.
+inline double cap_above(double r, double t, double v) {
+  const double a = std::abs(t);
+  const double cap = std::numbers::pi / 3.0 * (r - a) * (r - a) * (2.0 * r + a);
+  return t >= 0.0 ? cap : v - cap;
 }
 
 inline int wrap_index(int i, int n) {
@@ -133,15 +142,20 @@ void for_each_cell_share(const CellGrid& grid, const Vec3& centre, double r, Sha
   for (int d = 0; d < 3; ++d)
     if (!detail::axis_span(grid, d, centre[d], r, first[d], last[d])) return;
 
-  // Fast paths: no plane cuts the sphere, or exactly one does (a cap on either side).
-  int planes = 0, cut_axis = 0;
-  double cut_offset = 0.0;
+  // Fast paths: no plane cuts the sphere, exactly one does (a cap on either side), or two
+  // interior planes of different axes do (an edge).
+  int planes = 0, cut_axis = 0, edges = 0, edge_axis[2] = {0, 0};
+  double cut_offset = 0.0, edge_offset[2] = {0.0, 0.0};
   bool keep_above = true;  // for a grid face cutting the sphere: which side is inside the grid
   for (int d = 0; d < 3; ++d) {
     const double below = grid.lo[d] + first[d] * grid.h - centre[d];
     const double above = grid.lo[d] + (last[d] + 1) * grid.h - centre[d];
     const int inner = last[d] - first[d];
     planes += inner + (below > -r) + (above < r);
+    if (inner == 1 && edges < 2) {
+      edge_axis[edges] = d;
+      edge_offset[edges++] = below + grid.h;
+    }
     if (inner == 1) { cut_axis = d; cut_offset = below + grid.h; }
     else if (below > -r) { cut_axis = d; cut_offset = below; keep_above = true; }
     else if (above < r) { cut_axis = d; cut_offset = above; keep_above = false; }
@@ -162,6 +176,23 @@ void for_each_cell_share(const CellGrid& grid, const Vec3& centre, double r, Sha
     int upper_cell[3] = {first[0], first[1], first[2]};
     upper_cell[cut_axis] = last[cut_axis];
     share(cell(upper_cell[0], upper_cell[1], upper_cell[2]), beyond);
+    return;
+  }
+  if (planes == 2 && edges == 2) {
+    // Q = volume above both planes from the corner beyond |s|, |t| and the caps above each plane.
+    const double s = edge_offset[0], t = edge_offset[1];
+    const double cs = detail::cap_above(r, s, volume), ct = detail::cap_above(r, t, volume);
+    const double corner = 2.0 * detail::sphere_corner_volume(r, std::abs(s), std::abs(t), 0.0);
+    const double q = s >= 0.0 ? (t >= 0.0 ? corner : cs - corner) : (t >= 0.0 ? ct - corner : cs + ct - volume + corner);
+    int c[3] = {first[0], first[1], first[2]};
+    share(cell(c[0], c[1], c[2]), volume - cs - ct + q);
+    c[edge_axis[0]] = last[edge_axis[0]];
+    share(cell(c[0], c[1], c[2]), cs - q);
+    c[edge_axis[0]] = first[edge_axis[0]];
+    c[edge_axis[1]] = last[edge_axis[1]];
+    share(cell(c[0], c[1], c[2]), ct - q);
+    c[edge_axis[0]] = last[edge_axis[0]];
+    share(cell(c[0], c[1], c[2]), q);
     return;
   }
 

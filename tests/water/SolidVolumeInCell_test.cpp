@@ -1,4 +1,5 @@
 #include "core/water/SolidVolumeInCell.hpp"
+#include "core/water/SolidFaceFlux.hpp"
 
 #include <gtest/gtest.h>
 
@@ -262,6 +263,53 @@ TEST(CellShares, SharesMatchTheBoxVolumeOfEachCell) {
     EXPECT_NEAR(share[k], expected, kClosedFormTol * sphere_volume(r)) << k;
   }
   EXPECT_GT(share[g.index(0, 1, 1)], 0.0);
+}
+
+TEST(CellShares, EdgeSharesMatchTheBoxVolumeOfEachCell) {
+  // A sphere cut by two interior planes of different axes (the edge path: one corner volume and
+  // two caps), with the centre on each side of each plane, on each pair of axes.
+  const CellGrid g = unit_grid(true);
+  const double r = 0.3;
+  for (int pair = 0; pair < 3; ++pair)
+    for (double s : {-0.2, 0.15})
+      for (double t : {-0.1, 0.25}) {
+        Vec3 c(1.5, 1.5, 1.5);
+        c[pair] = 2.0 - s;              // the plane x_pair = 2 lies s above the centre
+        c[(pair + 1) % 3] = 1.0 - t;    // and the plane x_next = 1 lies t above it
+        std::vector<double> share(g.cell_count(), 0.0);
+        int cells = 0;
+        for_each_cell_share(g, c, r, [&](std::size_t k, double v) { share[k] += v; ++cells; });
+        EXPECT_EQ(cells, 4);
+        for (std::size_t k = 0; k < g.cell_count(); ++k) {
+          const auto ijk = g.ijk(k);
+          const Vec3 lo(ijk[0], ijk[1], ijk[2]);
+          EXPECT_NEAR(share[k], sphere_box_volume(c, r, lo, lo + Vec3::Ones()), kClosedFormTol * sphere_volume(r))
+              << "pair " << pair << " s " << s << " t " << t << " cell " << k;
+        }
+      }
+}
+
+TEST(CellShares, ThreadsGiveTheSameBits) {
+  // Volumes and face sections shared out among threads are joined in particle order: the same
+  // bits as one thread, so a run's water does not depend on its thread count.
+  const CellGrid g = unit_grid(true);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> x(0.0, 4.0), yz(0.3, 2.7), r(0.1, 0.45), v(-1.0, 1.0);
+  ParticleArrays p;
+  for (int i = 0; i < 3000; ++i) p.add(Vec3(x(rng), yz(rng), yz(rng)), r(rng), 2650, Vec3(v(rng), v(rng), v(rng)));
+  std::vector<double> solid1, solid3;
+  ParticleCellShares shares1, shares3;
+  accumulate_solid_volume(g, p, solid1, shares1, 1);
+  accumulate_solid_volume(g, p, solid3, shares3, 3);
+  EXPECT_EQ(solid1, solid3);
+  EXPECT_EQ(shares1.offset, shares3.offset);
+  EXPECT_EQ(shares1.cell, shares3.cell);
+  EXPECT_EQ(shares1.volume, shares3.volume);
+  SolidFaceFlux flux1, flux3;
+  accumulate_solid_face_flux(g, p, 1e-3, flux1, 1);
+  accumulate_solid_face_flux(g, p, 1e-3, flux3, 3);
+  EXPECT_EQ(flux1.low_area, flux3.low_area);
+  EXPECT_EQ(flux1.low_flux, flux3.low_flux);
 }
 
 TEST(CellShares, PartOutsideANonPeriodicFaceIsDropped) {
