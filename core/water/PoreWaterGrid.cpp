@@ -186,7 +186,7 @@ void PoreWaterGrid::rebuild_topology() {
 }
 
 void PoreWaterGrid::compute_pore_volume(const ParticleArrays& particles) {
-  accumulate_solid_volume(grid_, particles, solid_, shares_);
+  accumulate_solid_volume(grid_, particles, solid_, shares_, threads_);
   const double cell = grid_.cell_volume();
   for (std::size_t a = 0; a < grid_.cell_count(); ++a) {
     pore_[a] = cell - solid_[a];
@@ -201,6 +201,23 @@ void PoreWaterGrid::compute_pore_volume(const ParticleArrays& particles) {
 
 void PoreWaterGrid::reset_pore_volume(const ParticleArrays& particles) {
   compute_pore_volume(particles);
+  have_pore_volume_ = true;
+}
+
+void PoreWaterGrid::restore_pore_volume(const std::vector<double>& pore) {
+  if (pore.size() != grid_.cell_count())
+    throw std::invalid_argument("water: restoring " + std::to_string(pore.size()) + " pore volumes on a grid of " +
+                                std::to_string(grid_.cell_count()) + " cells");
+  const double cell = grid_.cell_volume();
+  for (std::size_t a = 0; a < pore.size(); ++a)
+    if (!(pore[a] > 0.0 && pore[a] <= cell)) {
+      std::ostringstream msg;
+      msg << "water: restored pore volume of " << cell_name(grid_, a) << " is " << pore[a]
+          << " m^3, expected in (0, " << cell << "] m^3 (the cell volume)";
+      throw std::invalid_argument(msg.str());
+    }
+  pore_ = pore;
+  for (std::size_t a = 0; a < pore.size(); ++a) solid_[a] = cell - pore_[a];
   have_pore_volume_ = true;
 }
 
@@ -225,7 +242,7 @@ void PoreWaterGrid::compute_carried_water(const ParticleArrays& particles, doubl
   const std::size_t n = grid_.cell_count();
   carried_.assign(n, 0.0);
   if (transport_ == WaterTransport::FixedCells) return;
-  accumulate_solid_face_flux(grid_, particles, dt, face_flux_);
+  accumulate_solid_face_flux(grid_, particles, dt, face_flux_, threads_);
   const double face = grid_.h * grid_.h;
   const double max_ratio = porosity_cap_ / (1.0 - porosity_cap_);
   auto carried = [&](double solid_area, double solid_flux) {
