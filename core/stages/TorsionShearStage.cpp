@@ -183,6 +183,10 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
       run.diagnostics[stage.name + "/pore_pressure_at_cycle_start_pa"] = u0;
     }
     run.diagnostics[stage.name + "/consolidation_settlement_m"] = -plate_dz;
+    // Still settling when the cycles start means the consolidation was too short: a loose
+    // specimen then collapses away from a plate held at constant volume.
+    run.diagnostics[stage.name + "/consolidation_end_strain_rate_per_s"] =
+        -sim.groups()[plate_group].velocity.z() / specimen_height;
     displacement = 0;
   };
   auto measure = [&] {
