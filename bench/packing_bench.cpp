@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -140,13 +141,23 @@ Bed settled_bed(std::size_t n, const std::filesystem::path& cache_dir) {
   return bed;
 }
 
-double particle_steps_per_second(const Bed& bed, int threads, long long steps) {
+struct Timing {
+  double psps;      // particle-steps per second of wall time
+  double cpu_psps;  // per second of CPU time summed over threads: the figure load hardly moves
+  std::size_t builds;  // neighbour-list builds during the timed steps
+};
+
+Timing time_steps(const Bed& bed, int threads, long long steps) {
   Simulation sim = make_simulation(bed, threads);
   sim.run(200);  // lists built, history warmed, caches hot
+  const std::size_t builds = sim.neighbours().builds();
+  const std::clock_t cpu_start = std::clock();
   const auto start = std::chrono::steady_clock::now();
   sim.run(steps);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return static_cast<double>(bed.particles.size()) * steps / s;
+  const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  const double particle_steps = static_cast<double>(bed.particles.size()) * steps;
+  return {particle_steps / s, particle_steps / cpu, sim.neighbours().builds() - builds};
 }
 
 // Runs bench/peers/run_peers.sh and collects its "peer=<code> N=<n> threads=<p> psps=<v>" lines.
@@ -177,23 +188,29 @@ std::map<std::string, double> run_peers(const std::string& script, std::size_t n
 int main(int argc, char** argv) {
   CLI::App app{"liqdem packing benchmark: particle-steps per second on a settled bed"};
   std::vector<std::size_t> sizes{5000, 20000, 50000};
+  std::vector<int> thread_counts{1, 2};
   long long steps = 5000;
   std::string cache = "bench-cache";
   std::string peers_script;
   app.add_option("--sizes", sizes, "particle counts")->delimiter(',');
+  app.add_option("--threads", thread_counts, "thread counts to time; the speed-up is against the first")
+      ->delimiter(',');
   app.add_option("--steps", steps, "timed steps per run")->check(CLI::PositiveNumber);
   app.add_option("--cache", cache, "folder for settled beds");
   app.add_option("--peers", peers_script, "run this peer script (bench/peers/run_peers.sh) too");
   CLI11_PARSE(app, argc, argv);
 
-  std::printf("%8s %8s %14s %10s\n", "N", "threads", "psps", "speed-up");
+  std::printf("%8s %8s %14s %10s %14s %8s\n", "N", "threads", "psps", "speed-up", "cpu-psps",
+              "builds");
   std::map<std::size_t, std::map<int, double>> ours;
   for (std::size_t n : sizes) {
     const Bed bed = settled_bed(n, cache);
-    for (int threads : {1, 2}) {
-      ours[n][threads] = particle_steps_per_second(bed, threads, steps);
-      std::printf("%8zu %8d %14.3e %10.2f\n", n, threads, ours[n][threads],
-                  ours[n][threads] / ours[n][1]);
+    for (int threads : thread_counts) {
+      const Timing t = time_steps(bed, threads, steps);
+      ours[n][threads] = t.psps;
+      std::printf("%8zu %8d %14.3e %10.2f %14.3e %8zu\n", n, threads, t.psps,
+                  t.psps / ours[n][thread_counts.front()], t.cpu_psps, t.builds);
+      std::fflush(stdout);
     }
   }
   if (peers_script.empty()) return 0;

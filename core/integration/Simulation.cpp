@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/contact/ShearSpring.hpp"
+#include "core/contact/CundallContact.hpp"
 #include "core/integration/StableTimeStep.hpp"
 
 namespace liqdem {
@@ -114,8 +114,7 @@ void Simulation::prepare() {
   velocity_eval_.resize(n);
   angular_eval_.resize(n);
   group_eval_.resize(groups_.size());
-  thread_force_.assign(loop_threads_ - 1, std::vector<Vec3>(n));
-  thread_torque_.assign(loop_threads_ - 1, std::vector<Vec3>(n));
+  spill_.assign(loop_threads_, ThreadSpill{{}, {}, std::vector<Vec3>(walls_.size())});
   rebuild_neighbours();
   if (pending_history_) apply_history();
   prepared_ = true;
@@ -127,7 +126,7 @@ void Simulation::prepare() {
       particles_.force[i] = particles_.mass[i] * settings_.gravity;
       particles_.torque[i].setZero();
     }
-    add_contact_forces(0.0);
+    add_contact_forces(0.0, false);
     sum_group_forces();
     forces_current_ = true;
   }
@@ -135,30 +134,46 @@ void Simulation::prepare() {
 
 void Simulation::rebuild_neighbours() {
   neighbours_.build(particles_, domain_);
-  // Per-pair spring and dashpot constants change only with the pair, so they are computed here
-  // rather than in every step's pair loop.
+  // Spring and dashpot constants change only with the pair, so they are computed here rather
+  // than in every step's contact loop.
+  const ParticleArrays& p = particles_;
+  const std::size_t n = p.size();
+  const auto& first = neighbours_.first;
   const std::size_t pairs = neighbours_.pair_count();
   pair_kn_.resize(pairs);
   pair_cn_.resize(pairs);
   const double two_zeta = 2.0 * contact_.damping_ratio();
-  for (std::size_t i = 0; i + 1 < neighbours_.first.size(); ++i) {
-    for (std::uint32_t k = neighbours_.first[i]; k < neighbours_.first[i + 1]; ++k) {
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
       const std::uint32_t j = neighbours_.neighbour[k];
       const double kn = contact_.normal_stiffness(i, j);
-      const double meff = particles_.mass[i] * particles_.mass[j] / (particles_.mass[i] + particles_.mass[j]);
+      const double meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
       pair_kn_[k] = kn;
       pair_cn_[k] = two_zeta * std::sqrt(meff * kn);
     }
   }
-  // Split particles into ranges of equal pair counts so threads share the pair work evenly.
-  const std::size_t n = particles_.size();
-  const auto& first = neighbours_.first;
+  wall_kn_.resize(n);
+  wall_cn_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    wall_kn_[i] = contact_.wall_normal_stiffness(i);
+    wall_cn_[i] = two_zeta * std::sqrt(p.mass[i] * wall_kn_[i]);
+  }
+  // Ranges of equal pair counts so threads share the pair work evenly; each thread's spill
+  // reaches its range's furthest partner.
   thread_begin_.assign(loop_threads_ + 1, n);
   thread_begin_[0] = 0;
   for (int t = 1; t < loop_threads_; ++t) {
-    const std::uint32_t target = static_cast<std::uint32_t>(neighbours_.pair_count() * t / loop_threads_);
+    const auto target = static_cast<std::uint32_t>(pairs * t / loop_threads_);
     thread_begin_[t] = static_cast<std::size_t>(
         std::lower_bound(first.begin(), first.begin() + n, target) - first.begin());
+  }
+  for (int t = 0; t < loop_threads_; ++t) {
+    const std::size_t end = thread_begin_[t + 1];
+    std::size_t reach = end;
+    for (std::uint32_t k = first[thread_begin_[t]]; k < first[end]; ++k)
+      reach = std::max<std::size_t>(reach, neighbours_.neighbour[k] + 1);
+    spill_[t].force.resize(reach - end);
+    spill_[t].torque.resize(reach - end);
   }
 }
 
@@ -213,138 +228,98 @@ void Simulation::kick_drift() {
   if (neighbours_.displacement_exceeds_skin(max_d2)) rebuild_neighbours();
 }
 
-// Cundall's linear spring-dashpot with Coulomb slip and no tension, for pairs i < j in
-// [begin, end). Forces on i go to force/torque; so do the reactions on j.
-void Simulation::add_pair_forces_range(std::size_t begin, std::size_t end, Vec3* force,
-                                       Vec3* torque, double shear_dt) {
-  const ParticleArrays& p = particles_;
-  const NeighbourList& nl = neighbours_;
+void Simulation::add_range_contact_forces(int t, double shear_dt) {
   const double ratio = contact_.shear_ratio();
-  const double sqrt_ratio = std::sqrt(ratio);
-  const double mu = contact_.parameters().friction;
+  const TangentialLaw pair_law{ratio, std::sqrt(ratio), contact_.parameters().friction};
+  const TangentialLaw wall_law{ratio, std::sqrt(ratio), contact_.parameters().wall_friction};
   const double L = domain_.length_x();
-  std::vector<Vec3>& shear = neighbours_.shear;
+  const std::size_t begin = thread_begin_[t], end = thread_begin_[t + 1];
+  ThreadSpill& spill = spill_[t];
+  std::fill(spill.force.begin(), spill.force.end(), Vec3::Zero());
+  std::fill(spill.torque.begin(), spill.torque.end(), Vec3::Zero());
+  std::fill(spill.wall_force.begin(), spill.wall_force.end(), Vec3::Zero());
+  // Plain pointers: the compiler cannot tell that the force stores leave the vectors themselves
+  // alone, and would reload every base address per pair.
+  const Vec3* x = particles_.position.data();
+  const double* r = particles_.radius.data();
+  const Vec3* v = velocity_eval_.data();
+  const Vec3* w = angular_eval_.data();
+  Vec3* force = particles_.force.data();
+  Vec3* torque = particles_.torque.data();
+  const std::uint32_t* first = neighbours_.first.data();
+  const std::uint32_t* partner = neighbours_.neighbour.data();
+  const std::int8_t* image = neighbours_.image.data();
+  const double* kn = pair_kn_.data();
+  const double* cn = pair_cn_.data();
+  Vec3* shear = neighbours_.shear.data();
+  ContactForce c;
 
   for (std::size_t i = begin; i < end; ++i) {
-    const Vec3 xi = p.position[i];
-    const Vec3 vi = velocity_eval_[i];
-    const Vec3 wi = angular_eval_[i];
-    const double ri = p.radius[i];
+    const Vec3 xi = x[i];
+    const ContactSide side_i{r[i], v[i], w[i]};
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-    for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k) {
-      const std::uint32_t j = nl.neighbour[k];
-      Vec3 d = p.position[j] - xi;
-      d.x() += nl.image[k] * L;
-      const double rj = p.radius[j];
-      const double rsum = ri + rj;
+    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
+      const std::uint32_t j = partner[k];
+      // Built whole rather than shifting d.x() afterwards, which stalls store forwarding.
+      const Vec3 d(x[j].x() + image[k] * L - xi.x(), x[j].y() - xi.y(), x[j].z() - xi.z());
+      const double rsum = side_i.radius + r[j];
       const double d2 = d.squaredNorm();
       // Touching (zero overlap) counts: an approaching pair feels its dashpot from first contact.
       if (d2 > rsum * rsum) {
         shear[k].setZero();
         continue;
       }
-      const double dist = std::sqrt(d2);
-      const Vec3 nrm = d / dist;  // from i to j
-      const double overlap = rsum - dist;
-      const double kn = pair_kn_[k];
-      const double cn = pair_cn_[k];
-      const Vec3 vrel = velocity_eval_[j] - vi - (ri * wi + rj * angular_eval_[j]).cross(nrm);
-      const double vn = vrel.dot(nrm);
-      const double fn = kn * overlap - cn * vn;
-      if (fn <= 0) {  // no tension: the contact carries nothing and forgets its shear spring
-        shear[k].setZero();
+      const ContactSide side_j{r[j], v[j], w[j]};
+      if (!pair_contact_force(d, d2, side_i, side_j, kn[k], cn[k], pair_law, shear_dt, shear[k], c))
+        continue;
+      fi += c.force;
+      ti += side_i.radius * c.lever;
+      const bool own = j < end;
+      (own ? force[j] : spill.force[j - end]) -= c.force;
+      (own ? torque[j] : spill.torque[j - end]) += side_j.radius * c.lever;
+    }
+    for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
+      PlaneWall& wall = walls_[wi];
+      const double overlap = side_i.radius - wall.distance(xi);
+      if (overlap < 0) {
+        wall.shear[i].setZero();
         continue;
       }
-      const Vec3 vt = vrel - vn * nrm;
-      // On i, along the motion of j relative to i.
-      const Vec3 ft = shear_spring_force(shear[k], nrm, vt, shear_dt, ratio * kn, sqrt_ratio * cn, mu * fn);
-      const Vec3 f = ft - fn * nrm;
-      const Vec3 tq = nrm.cross(ft);
-      fi += f;
-      ti += ri * tq;
-      force[j] -= f;
-      torque[j] += rj * tq;
+      if (!wall_contact_force(overlap, wall.normal, side_i, wall.velocity, wall_kn_[i],
+                              wall_cn_[i], wall_law, shear_dt, wall.shear[i], c))
+        continue;
+      fi += c.force;
+      ti += side_i.radius * c.lever;
+      spill.wall_force[wi] -= c.force;
     }
     force[i] += fi;
     torque[i] += ti;
   }
 }
 
-void Simulation::add_contact_forces(double shear_dt) {
-  add_pair_forces(shear_dt);
-  if (!walls_.empty()) add_wall_forces(shear_dt);
-}
-
-void Simulation::add_pair_forces(double shear_dt) {
+void Simulation::add_contact_forces(double shear_dt, bool close_step) {
   ParticleArrays& p = particles_;
-  if (loop_threads_ == 1) {
-    add_pair_forces_range(0, p.size(), p.force.data(), p.torque.data(), shear_dt);
-    return;
-  }
-  const std::size_t n = p.size();
-#pragma omp parallel num_threads(loop_threads_)
+  const double h = 0.5 * dt_;
+#pragma omp parallel num_threads(loop_threads_) if (loop_threads_ > 1)
   {
     const int t = omp_get_thread_num();
-    Vec3* f = p.force.data();
-    Vec3* tq = p.torque.data();
-    if (t > 0) {
-      std::fill(thread_force_[t - 1].begin(), thread_force_[t - 1].end(), Vec3::Zero());
-      std::fill(thread_torque_[t - 1].begin(), thread_torque_[t - 1].end(), Vec3::Zero());
-      f = thread_force_[t - 1].data();
-      tq = thread_torque_[t - 1].data();
-    }
-    add_pair_forces_range(thread_begin_[t], thread_begin_[t + 1], f, tq, shear_dt);
+    add_range_contact_forces(t, shear_dt);
 #pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int b = 0; b < loop_threads_ - 1; ++b) {
-        p.force[i] += thread_force_[b][i];
-        p.torque[i] += thread_torque_[b][i];
+    const std::size_t begin = thread_begin_[t], end = thread_begin_[t + 1];
+    for (int u = 0; u < t; ++u) {
+      const ThreadSpill& s = spill_[u];
+      const std::size_t from = thread_begin_[u + 1];
+      for (std::size_t i = std::max(begin, from); i < std::min(end, from + s.force.size()); ++i) {
+        p.force[i] += s.force[i - from];
+        p.torque[i] += s.torque[i - from];
       }
     }
+    if (close_step)
+      for (std::size_t i = begin; i < end; ++i) close_kick(i, h);
   }
-}
-
-// The same Cundall law against each plane wall; the wall is an identical mirror particle of
-// infinite mass, so kn = s_i / 2 and m_eff = m_i.
-void Simulation::add_wall_forces(double shear_dt) {
-  ParticleArrays& p = particles_;
-  const std::vector<double>& s = contact_.half_link_stiffness();
-  const double two_zeta = 2.0 * contact_.damping_ratio();
-  const double ratio = contact_.shear_ratio();
-  const double sqrt_ratio = std::sqrt(ratio);
-  const double mu = contact_.parameters().wall_friction;
-  const std::size_t n = p.size();
-  for (PlaneWall& w : walls_) {
-    const Vec3 nrm = w.normal;
-    double fx = 0, fy = 0, fz = 0;
-#pragma omp parallel for num_threads(loop_threads_) schedule(static) reduction(+ : fx, fy, fz)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double overlap = p.radius[i] - w.distance(p.position[i]);
-      if (overlap < 0) {
-        w.shear[i].setZero();
-        continue;
-      }
-      const double kn = 0.5 * s[i];
-      const double cn = two_zeta * std::sqrt(p.mass[i] * kn);
-      const Vec3 vrel = velocity_eval_[i] - p.radius[i] * angular_eval_[i].cross(nrm) - w.velocity;
-      const double vn = vrel.dot(nrm);
-      const double fn = kn * overlap - cn * vn;
-      if (fn <= 0) {
-        w.shear[i].setZero();
-        continue;
-      }
-      const Vec3 vt = vrel - vn * nrm;
-      // The spring holds the particle's displacement relative to the wall, so the force is reversed.
-      const Vec3 ft = -shear_spring_force(w.shear[i], nrm, vt, shear_dt, ratio * kn, sqrt_ratio * cn, mu * fn);
-      const Vec3 f = fn * nrm + ft;
-      p.force[i] += f;
-      p.torque[i] += (-p.radius[i] * nrm).cross(ft);
-      fx -= f.x();
-      fy -= f.y();
-      fz -= f.z();
-    }
-    w.force_on_wall = Vec3(fx, fy, fz);
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    walls_[w].force_on_wall.setZero();
+    for (const ThreadSpill& s : spill_) walls_[w].force_on_wall += s.wall_force[w];
   }
 }
 
@@ -355,33 +330,38 @@ void Simulation::sum_group_forces() {
   }
 }
 
-void Simulation::finish_kick() {
+void Simulation::close_kick(std::size_t i, double h) {
   ParticleArrays& p = particles_;
+  const std::int32_t grp = p.group[i];
+  if (grp < 0) {
+    p.velocity[i] += h * p.inv_mass[i] * p.force[i];
+    p.angular_velocity[i] += h * p.inv_inertia[i] * p.torque[i];
+  } else {
+    p.velocity[i] = groups_[grp].velocity;
+  }
+}
+
+void Simulation::finish_kick() {
   sum_group_forces();
   const double h = 0.5 * dt_;
   advance_group_velocities(h, time_);
-  const std::size_t n = p.size();
+  const std::size_t n = particles_.size();
 #pragma omp parallel for num_threads(loop_threads_) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t grp = p.group[i];
-    if (grp < 0) {
-      p.velocity[i] += h * p.inv_mass[i] * p.force[i];
-      p.angular_velocity[i] += h * p.inv_inertia[i] * p.torque[i];
-    } else {
-      p.velocity[i] = groups_[grp].velocity;
-    }
-  }
+  for (std::size_t i = 0; i < n; ++i) close_kick(i, h);
 }
 
 void Simulation::step() {
   if (!prepared_) prepare();
   kick_drift();
-  add_contact_forces(dt_);
-  if (!models_.empty()) {
+  // With nothing else adding forces, the contact pass closes the step too: one parallel region
+  // for forces and kick instead of two.
+  const bool contacts_only = models_.empty() && groups_.empty();
+  add_contact_forces(dt_, contacts_only);
+  if (!contacts_only) {
     StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
     for (auto& m : models_) m->add_forces(ctx);
+    finish_kick();
   }
-  finish_kick();
   ++steps_;
 }
 

@@ -104,12 +104,14 @@ class Simulation {
  private:
   void prepare();
   void kick_drift();
-  // Contact forces; the shear springs advance by shear_dt x tangential velocity.
-  void add_contact_forces(double shear_dt);
-  void add_pair_forces(double shear_dt);
-  void add_pair_forces_range(std::size_t begin, std::size_t end, Vec3* force, Vec3* torque,
-                             double shear_dt);
-  void add_wall_forces(double shear_dt);
+  // Contact forces on the current state; the shear springs advance by shear_dt x tangential
+  // velocity. With close_step, each thread also applies the closing half kick to its particles
+  // (for steps where nothing else adds forces).
+  void add_contact_forces(double shear_dt, bool close_step);
+  // Pairs i < j and walls for the particles of thread t's range: forces within the range go to
+  // the particles, reactions on later particles to the thread's spill.
+  void add_range_contact_forces(int t, double shear_dt);
+  void close_kick(std::size_t i, double h);
 
   // Calls f(i, j, overlap, shear) for every touching pair and, with j == kWall, every particle
   // touching a wall.
@@ -159,11 +161,21 @@ class Simulation {
   double time_ = 0;
   long long steps_ = 0;
   std::vector<Vec3> velocity_eval_, angular_eval_;  // predicted end-of-step velocities for dashpots
-  std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
   std::vector<double> pair_kn_, pair_cn_;  // per neighbour-list entry
-  std::vector<std::size_t> thread_begin_;  // pair-balanced particle ranges
-  std::vector<Vec3> group_eval_;
-  std::optional<ContactHistory> pending_history_;           // predicted end-of-step group velocities
+  std::vector<double> wall_kn_, wall_cn_;  // per particle
+  // Particles are split into ranges of equal pair counts, one per thread: thread t owns
+  // [thread_begin_[t], thread_begin_[t + 1]).
+  std::vector<std::size_t> thread_begin_;
+  // What a thread's contacts put outside its range: reactions on later particles, held for
+  // [end of range, end of range + size) and added by their owners in thread order (so a run
+  // repeats bit for bit), and the forces on each wall.
+  struct ThreadSpill {
+    std::vector<Vec3> force, torque;
+    std::vector<Vec3> wall_force;
+  };
+  std::vector<ThreadSpill> spill_;
+  std::vector<Vec3> group_eval_;  // predicted end-of-step group velocities
+  std::optional<ContactHistory> pending_history_;
 };
 
 }  // namespace liqdem
