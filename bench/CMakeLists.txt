@@ -7,3 +7,8 @@ liqdem_warnings(liqdem_packing_bench)
 add_executable(liqdem_service_bench service_bench.cpp)
 target_link_libraries(liqdem_service_bench PRIVATE liqdem_service)
 liqdem_warnings(liqdem_service_bench)
+
+# Google Benchmark micro-benchmarks of the step's parts: pair law, list build, whole step.
+add_executable(liqdem_kernels_bench kernels_bench.cpp)
+target_link_libraries(liqdem_kernels_bench PRIVATE liqdem_core benchmark::benchmark)
+liqdem_warnings(liqdem_kernels_bench)
