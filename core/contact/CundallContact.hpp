@@ -34,8 +34,10 @@ struct ContactForce {
 inline bool pair_contact_force(const Vec3& d, double d2, const ContactSide& i, const ContactSide& j,
                                double kn, double cn, const TangentialLaw& law, double shear_dt,
                                Vec3& shear, ContactForce& out) {
+  // One division and one square root, issued together: 1 / |d| = |d| / d2.
+  const double inv_d2 = 1.0 / d2;
   const double dist = std::sqrt(d2);
-  const Vec3 nrm = d * (1.0 / dist);  // from i to j; one division instead of three
+  const Vec3 nrm = d * (dist * inv_d2);  // from i to j
   const double overlap = i.radius + j.radius - dist;
   const Vec3 vrel = j.velocity - i.velocity -
                     (i.radius * i.angular_velocity + j.radius * j.angular_velocity).cross(nrm);
@@ -47,7 +49,7 @@ inline bool pair_contact_force(const Vec3& d, double d2, const ContactSide& i, c
   }
   const Vec3 vt = vrel - vn * nrm;
   // On i, along the motion of j relative to i.
-  const Vec3 ft = shear_spring_force(shear, nrm, vt, shear_dt, law.shear_ratio * kn,
+  const Vec3 ft = shear_spring_force(shear, d, inv_d2, vt, shear_dt, law.shear_ratio * kn,
                                      law.sqrt_shear_ratio * cn, law.friction * fn);
   out.force = ft - fn * nrm;
   out.lever = nrm.cross(ft);
@@ -70,7 +72,7 @@ inline bool wall_contact_force(double overlap, const Vec3& nrm, const ContactSid
   }
   const Vec3 vt = vrel - vn * nrm;
   // The spring holds the particle's displacement relative to the wall, so the force is reversed.
-  const Vec3 ft = -shear_spring_force(shear, nrm, vt, shear_dt, law.shear_ratio * kn,
+  const Vec3 ft = -shear_spring_force(shear, nrm, 1.0, vt, shear_dt, law.shear_ratio * kn,
                                       law.sqrt_shear_ratio * cn, law.friction * fn);
   out.force = fn * nrm + ft;
   out.lever = (-nrm).cross(ft);
