@@ -258,25 +258,41 @@ void Simulation::add_range_contact_forces(int t, double shear_dt) {
     const Vec3 xi = x[i];
     const ContactSide side_i{r[i], v[i], w[i]};
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
-      const std::uint32_t j = partner[k];
-      // Built whole rather than shifting d.x() afterwards, which stalls store forwarding.
-      const Vec3 d(x[j].x() + image[k] * L - xi.x(), x[j].y() - xi.y(), x[j].z() - xi.z());
-      const double rsum = side_i.radius + r[j];
-      const double d2 = d.squaredNorm();
-      // Touching (zero overlap) counts: an approaching pair feels its dashpot from first contact.
-      if (d2 > rsum * rsum) {
-        shear[k].setZero();
-        continue;
+    for (std::uint32_t k0 = first[i]; k0 < first[i + 1]; k0 += kSiftChunk) {
+      const std::uint32_t k1 = std::min<std::uint32_t>(k0 + kSiftChunk, first[i + 1]);
+      // Sift out the touching pairs without branching: whether a listed pair touches is close to
+      // a coin toss, so a branch would mispredict half the time. A pair that does not touch
+      // (touching at zero overlap counts) forgets its spring: zero factor, not a branch.
+      std::uint32_t touching[kSiftChunk];
+      Vec3 separation[kSiftChunk];
+      double separation2[kSiftChunk];
+      std::uint32_t m = 0;
+      for (std::uint32_t k = k0; k < k1; ++k) {
+        const std::uint32_t j = partner[k];
+        // Built whole rather than shifting d.x() afterwards, which stalls store forwarding.
+        const Vec3 d(x[j].x() + image[k] * L - xi.x(), x[j].y() - xi.y(), x[j].z() - xi.z());
+        const double rsum = side_i.radius + r[j];
+        const double d2 = d.squaredNorm();
+        const bool touches = d2 <= rsum * rsum;
+        touching[m] = k;
+        separation[m] = d;
+        separation2[m] = d2;
+        m += touches;
+        shear[k] *= static_cast<double>(touches);
       }
-      const ContactSide side_j{r[j], v[j], w[j]};
-      if (!pair_contact_force(d, d2, side_i, side_j, kn[k], cn[k], pair_law, shear_dt, shear[k], c))
-        continue;
-      fi += c.force;
-      ti += side_i.radius * c.lever;
-      const bool own = j < end;
-      (own ? force[j] : spill.force[j - end]) -= c.force;
-      (own ? torque[j] : spill.torque[j - end]) += side_j.radius * c.lever;
+      for (std::uint32_t c_k = 0; c_k < m; ++c_k) {
+        const std::uint32_t k = touching[c_k];
+        const std::uint32_t j = partner[k];
+        const ContactSide side_j{r[j], v[j], w[j]};
+        if (!pair_contact_force(separation[c_k], separation2[c_k], side_i, side_j, kn[k], cn[k],
+                                pair_law, shear_dt, shear[k], c))
+          continue;
+        fi += c.force;
+        ti += side_i.radius * c.lever;
+        const bool own = j < end;
+        (own ? force[j] : spill.force[j - end]) -= c.force;
+        (own ? torque[j] : spill.torque[j - end]) += side_j.radius * c.lever;
+      }
     }
     for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
       PlaneWall& wall = walls_[wi];

@@ -153,6 +153,7 @@ class Simulation {
   std::vector<std::unique_ptr<StepModel>> models_;
 
   static constexpr std::size_t kParallelParticles = 2048;
+  static constexpr std::uint32_t kSiftChunk = 32;  // list entries sifted for contact at once
   int threads_ = 1;       // as asked for
   int loop_threads_ = 1;  // what the particle loops use: 1 below kParallelParticles
   bool prepared_ = false;
