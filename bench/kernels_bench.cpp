@@ -84,19 +84,20 @@ void BM_PairContactForce(benchmark::State& state) {
 }
 BENCHMARK(BM_PairContactForce);
 
-// Binning, pair search and the carrying over of shear springs, per particle.
+// Binning, pair search and the carrying over of shear springs, per particle; the argument is the
+// thread count.
 void BM_NeighbourBuild(benchmark::State& state) {
   Simulation sim = make_simulation(small_bed(), 1);
   sim.run(200);
   ParticleArrays p = sim.particles();
   NeighbourList list = sim.neighbours();
   for (auto _ : state) {
-    list.build(p, sim.domain());
+    list.build(p, sim.domain(), static_cast<int>(state.range(0)));
     benchmark::DoNotOptimize(list.neighbour.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * p.size()));
 }
-BENCHMARK(BM_NeighbourBuild);
+BENCHMARK(BM_NeighbourBuild)->Arg(1)->Arg(2)->UseRealTime()->MeasureProcessCPUTime();
 
 // One whole step (kicks, drift, pairs, walls) per particle; the argument is the thread count.
 // Rates are per wall second; CPU time is summed over threads.

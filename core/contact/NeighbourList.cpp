@@ -1,5 +1,7 @@
 #include "core/contact/NeighbourList.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -64,7 +66,7 @@ CellGrid make_grid(const ParticleArrays& p, const Domain& d, double cutoff) {
 
 }  // namespace
 
-void NeighbourList::build(ParticleArrays& p, const Domain& d) {
+void NeighbourList::build(ParticleArrays& p, const Domain& d, int threads) {
   const std::size_t n = p.size();
   for (Vec3& x : p.position) x.x() = d.wrap_x(x.x());
 
@@ -100,14 +102,14 @@ void NeighbourList::build(ParticleArrays& p, const Domain& d) {
     for (std::size_t i = 0; i < n; ++i) cell_particle_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
 
+  // Partners j > i of particle i, sorted ascending so that carrying history over is a merge.
   const double L = d.length_x();
-  neighbour.reserve(old_neighbour.size() + n);
-  image.reserve(old_neighbour.size() + n);
-  for (std::size_t i = 0; i < n; ++i) {
+  auto list_row = [&](std::size_t i, std::vector<std::uint32_t>& partners,
+                      std::vector<std::int8_t>& images) {
     const Vec3& xi = p.position[i];
     const double ri = p.radius[i];
     const int cx = g.coord(xi, 0), cy = g.coord(xi, 1), cz = g.coord(xi, 2);
-    const std::size_t begin = neighbour.size();
+    const std::size_t begin = partners.size();
     for (int dz = -1; dz <= 1; ++dz) {
       const int z = cz + dz;
       if (z < 0 || z >= g.n[2]) continue;
@@ -130,32 +132,63 @@ void NeighbourList::build(ParticleArrays& p, const Domain& d) {
             dj.x() += img * L;
             const double reach = ri + p.radius[j] + skin_;
             if (dj.squaredNorm() < reach * reach) {
-              neighbour.push_back(j);
-              image.push_back(img);
+              partners.push_back(j);
+              images.push_back(img);
             }
           }
         }
       }
     }
-    // Sort partners so that history transfer is a merge.
-    const std::size_t end = neighbour.size();
+    const std::size_t end = partners.size();
     for (std::size_t a = begin + 1; a < end; ++a) {
-      for (std::size_t b = a; b > begin && neighbour[b - 1] > neighbour[b]; --b) {
-        std::swap(neighbour[b - 1], neighbour[b]);
-        std::swap(image[b - 1], image[b]);
+      for (std::size_t b = a; b > begin && partners[b - 1] > partners[b]; --b) {
+        std::swap(partners[b - 1], partners[b]);
+        std::swap(images[b - 1], images[b]);
       }
     }
-    first[i + 1] = static_cast<std::uint32_t>(end);
-  }
+  };
 
-  shear.assign(neighbour.size(), Vec3::Zero());
-  if (old_first.size() == n + 1) {
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint32_t o = old_first[i];
-      const std::uint32_t o_end = old_first[i + 1];
-      for (std::uint32_t k = first[i]; k < first[i + 1] && o < o_end; ++k) {
-        while (o < o_end && old_neighbour[o] < neighbour[k]) ++o;
-        if (o < o_end && old_neighbour[o] == neighbour[k]) shear[k] = old_shear[o];
+  // Rows are independent: each thread lists a contiguous block of particles, and the blocks are
+  // joined in order, so the list is the same for any thread count.
+  const int requested = static_cast<int>(std::clamp<std::size_t>(threads, 1, n));
+  std::vector<std::vector<std::uint32_t>> block_partners(requested);
+  std::vector<std::vector<std::int8_t>> block_images(requested);
+  std::vector<std::size_t> block_offset(requested + 1, 0);
+  const bool carry_history = old_first.size() == n + 1;
+#pragma omp parallel num_threads(requested) if (requested > 1)
+  {
+    const int t = omp_get_thread_num(), blocks = omp_get_num_threads();
+    const std::size_t i0 = n * t / blocks, i1 = n * (t + 1) / blocks;
+    std::vector<std::uint32_t>& partners = block_partners[t];
+    std::vector<std::int8_t>& images = block_images[t];
+    const std::size_t expected = old_first.size() == n + 1 ? old_first[i1] - old_first[i0] : 0;
+    partners.reserve(expected + (i1 - i0));
+    images.reserve(expected + (i1 - i0));
+    for (std::size_t i = i0; i < i1; ++i) {
+      list_row(i, partners, images);
+      first[i + 1] = static_cast<std::uint32_t>(partners.size());  // within the block, for now
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int b = 0; b < blocks; ++b) block_offset[b + 1] = block_offset[b] + block_partners[b].size();
+      neighbour.resize(block_offset[blocks]);
+      image.resize(block_offset[blocks]);
+      shear.assign(block_offset[blocks], Vec3::Zero());
+    }
+    const std::size_t offset = block_offset[t];
+    for (std::size_t i = i0; i < i1; ++i) first[i + 1] += static_cast<std::uint32_t>(offset);
+    std::copy(partners.begin(), partners.end(), neighbour.begin() + offset);
+    std::copy(images.begin(), images.end(), image.begin() + offset);
+    if (carry_history) {
+      for (std::size_t i = i0; i < i1; ++i) {
+        std::uint32_t o = old_first[i];
+        const std::uint32_t o_end = old_first[i + 1];
+        const std::uint32_t row = i == i0 ? static_cast<std::uint32_t>(offset) : first[i];
+        for (std::uint32_t k = row; k < first[i + 1] && o < o_end; ++k) {
+          while (o < o_end && old_neighbour[o] < neighbour[k]) ++o;
+          if (o < o_end && old_neighbour[o] == neighbour[k]) shear[k] = old_shear[o];
+        }
       }
     }
   }

@@ -18,8 +18,9 @@ class NeighbourList {
   double skin() const { return skin_; }
 
   // Wraps periodic x positions into the domain, bins, lists pairs and carries the shear history
-  // of every pair that stays listed. Throws if a periodic domain is too short for the cut-off.
-  void build(ParticleArrays& particles, const Domain& domain);
+  // of every pair that stays listed, on up to `threads` OpenMP threads (the list does not depend
+  // on their number). Throws if a periodic domain is too short for the cut-off.
+  void build(ParticleArrays& particles, const Domain& domain, int threads = 1);
 
   // Largest squared displacement since the last build against the rebuild threshold.
   bool displacement_exceeds_skin(double max_displacement_squared) const {

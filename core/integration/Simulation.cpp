@@ -133,7 +133,7 @@ void Simulation::prepare() {
 }
 
 void Simulation::rebuild_neighbours() {
-  neighbours_.build(particles_, domain_);
+  neighbours_.build(particles_, domain_, loop_threads_);
   // Spring and dashpot constants change only with the pair, so they are computed here rather
   // than in every step's contact loop.
   const ParticleArrays& p = particles_;
@@ -316,22 +316,26 @@ void Simulation::add_range_contact_forces(int t, double shear_dt) {
 void Simulation::add_contact_forces(double shear_dt, bool close_step) {
   ParticleArrays& p = particles_;
   const double h = 0.5 * dt_;
+  // Should OpenMP grant fewer threads than ranges, a thread takes several: the results depend on
+  // the ranges only.
 #pragma omp parallel num_threads(loop_threads_) if (loop_threads_ > 1)
   {
-    const int t = omp_get_thread_num();
-    add_range_contact_forces(t, shear_dt);
+    const int first_range = omp_get_thread_num(), stride = omp_get_num_threads();
+    for (int t = first_range; t < loop_threads_; t += stride) add_range_contact_forces(t, shear_dt);
 #pragma omp barrier
-    const std::size_t begin = thread_begin_[t], end = thread_begin_[t + 1];
-    for (int u = 0; u < t; ++u) {
-      const ThreadSpill& s = spill_[u];
-      const std::size_t from = thread_begin_[u + 1];
-      for (std::size_t i = std::max(begin, from); i < std::min(end, from + s.force.size()); ++i) {
-        p.force[i] += s.force[i - from];
-        p.torque[i] += s.torque[i - from];
+    for (int t = first_range; t < loop_threads_; t += stride) {
+      const std::size_t begin = thread_begin_[t], end = thread_begin_[t + 1];
+      for (int u = 0; u < t; ++u) {
+        const ThreadSpill& s = spill_[u];
+        const std::size_t from = thread_begin_[u + 1];
+        for (std::size_t i = std::max(begin, from); i < std::min(end, from + s.force.size()); ++i) {
+          p.force[i] += s.force[i - from];
+          p.torque[i] += s.torque[i - from];
+        }
       }
+      if (close_step)
+        for (std::size_t i = begin; i < end; ++i) close_kick(i, h);
     }
-    if (close_step)
-      for (std::size_t i = begin; i < end; ++i) close_kick(i, h);
   }
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     walls_[w].force_on_wall.setZero();

@@ -125,6 +125,33 @@ TEST(Assembly, NeighbourSearchFindsExactlyTheBruteForceContacts) {
   }
 }
 
+// The list is built in per-thread blocks joined in order, so any thread count must give the same
+// list and carry the same shear springs over; 3 threads leave blocks of unequal length.
+TEST(Assembly, NeighbourListIsTheSameOnAnyThreadCount) {
+  const Vec3 lo(0, 0, 0), hi(0.012, 0.012, 0.012);
+  const Domain d{lo, hi, true};
+  ParticleArrays p = random_gas(10, lo, hi, 0.8e-3, 0.0, 5);
+  NeighbourList serial(0.3e-3), threaded(0.3e-3);
+  serial.build(p, d, 1);
+  threaded.build(p, d, 3);
+  ASSERT_GT(serial.pair_count(), 1000u) << "the cloud must be dense enough to test anything";
+  for (std::size_t k = 0; k < serial.pair_count(); ++k)
+    serial.shear[k] = threaded.shear[k] = Vec3(k, 1, 2);
+  for (std::size_t i = 0; i < p.size(); ++i)  // some pairs leave, others enter
+    p.position[i] += 0.3e-3 * Vec3(std::sin(1.0 * i), std::cos(1.0 * i), std::sin(2.0 * i));
+  const std::vector<std::uint32_t> before = serial.neighbour;
+  serial.build(p, d, 1);
+  threaded.build(p, d, 3);
+  EXPECT_EQ(serial.first, threaded.first);
+  EXPECT_EQ(serial.neighbour, threaded.neighbour);
+  EXPECT_EQ(serial.image, threaded.image);
+  EXPECT_EQ(serial.shear, threaded.shear);
+  EXPECT_NE(serial.neighbour, before) << "the moves must change the list";
+  EXPECT_TRUE(std::any_of(serial.shear.begin(), serial.shear.end(),
+                          [](const Vec3& s) { return s.squaredNorm() > 0; }))
+      << "history must have been carried over";
+}
+
 // Two spheres straddling the periodic x face touch through it and push each other apart
 // along x, exactly as they would inside the box.
 TEST(Assembly, SpheresTouchAcrossThePeriodicFace) {
