@@ -1,9 +1,10 @@
 // Micro-benchmarks of the DEM step's parts on the smallest settled bed of the packing case
-// (bench/SettledBed.hpp, N = 5000, cached in ./bench-cache like liqdem_packing_bench's): the
+// (bench/SettledBed.hpp, N = 5000, cached in ./bench-cache as for liqdem_packing_bench): the
 // Cundall pair law per contact, the neighbour-list build per particle and a whole step per
 // particle on 1 and 2 threads.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <vector>
 
 #include "bench/SettledBed.hpp"

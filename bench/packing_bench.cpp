@@ -1,5 +1,7 @@
-// Gravity packing benchmark on the peers' reference case (bench/SettledBed.hpp): timed steps on
-// the settled bed at 1 and 2 threads. With --peers it runs LAMMPS and LIGGGHTS on the same case and
+// Gravity packing benchmark on the peers' reference case (../shared/peers): N log-normal spheres
+// (median 1 mm, sigma 0.25, clip [0.6, 1.6] mm, 2650 kg/m3) deposited in a box Lx = Ly =
+// 20 mm sqrt(N / 1000), periodic in x, walls in y, floor at z = 0; then timed steps on the
+// settled bed at 1 and 2 threads. With --peers it runs LAMMPS and LIGGGHTS on the same case and
 // prints the ratios.
 #include <CLI/CLI.hpp>
 
@@ -19,8 +21,8 @@ using namespace liqdem::bench;
 namespace {
 
 struct Timing {
-  double psps;      // particle-steps per second of wall time
-  double cpu_psps;  // per second of CPU time summed over threads: the figure load hardly moves
+  double psps;         // particle-steps per second of wall time
+  double cpu_psps;     // per second of CPU time summed over threads: the figure load hardly moves
   std::size_t builds;  // neighbour-list builds during the timed steps
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Pore water on cubic cells: eq. (1) of Meguro & Ravichandran, dP = (PV(t-1) - PV(t)) / PV(t-1) * Ew,
 // plus Darcy flow q = k A (dP / gamma_w) / h between face-adjacent cells. See docs/water.md.
+#include <algorithm>
 #include <cstddef>
 #include <limits>
 #include <memory>
@@ -75,12 +76,22 @@ class PoreWaterGrid {
   // this porosity (default 0.6).
   void set_skeleton_porosity_cap(double porosity);
   double skeleton_porosity_cap() const { return porosity_cap_; }
+  // OpenMP threads for the per-particle volumes and face sections (default 1); the results do
+  // not depend on it.
+  void set_threads(int threads) { threads_ = std::max(threads, 1); }
   // Largest number of explicit sub-steps per advance() before it refuses (default 100).
   void set_max_explicit_substeps(int n);
   // Faces are impermeable unless drained (P = 0 on the face, half a cell from the last centre).
   // Periodic x faces cannot be drained (they are not boundaries).
   void set_drained(DomainFace face, bool drained = true);
   bool is_drained(DomainFace face) const { return drained_[static_cast<int>(face)]; }
+  // An impermeable plane inside the grid (the top cap of an undrained specimen): the faces between
+  // cell layers index - 1 and index along axis pass no Darcy flow and give no pressure gradient.
+  // The water the grains carry still crosses it: a rigid cap moving in takes the water in its pores
+  // along, so the sealed side loses the cap's whole volume, solid and pores, as under a real cap.
+  // index in [1, n - 1]; clear_seals() opens them all again.
+  void seal_faces(int axis, int index);
+  void clear_seals();
   // Sources. An inflow rate [m^3/s] of water entering the cell (negative withdraws); a prescribed
   // excess pressure holds the cell at P and supplies whatever flows to its neighbours.
   void set_inflow(std::size_t cell, double rate);
@@ -93,6 +104,11 @@ class PoreWaterGrid {
   // Solid and pore volumes from the particles, taken as the reference PV(t-1) without any pressure
   // change (start of a run, or particles added/removed). Throws if a cell has no pore volume.
   void reset_pore_volume(const ParticleArrays& particles);
+  // Continuing a run: the pore volumes of its last step (pore_volumes()) become PV(t-1), so the
+  // next advance() is the one the uninterrupted run would take. Throws std::invalid_argument if
+  // the count differs from the grid's cells or a volume is not in (0, cell volume].
+  void restore_pore_volume(const std::vector<double>& pore);
+  bool has_pore_volume() const { return have_pore_volume_; }
   // One water step of length dt to the particles' current positions (their velocities give the
   // water the skeleton carries): eq. (1) for the pore volume change, Darcy flow, sources. Throws std::runtime_error if the explicit update would need more
   // than the allowed sub-steps (message gives the stable step), or if a cell loses all pore volume.
@@ -110,6 +126,7 @@ class PoreWaterGrid {
   const std::vector<double>& pressures() const { return pressure_; }
   double solid_volume(std::size_t cell) const { return solid_[cell]; }
   double pore_volume(std::size_t cell) const { return pore_[cell]; }
+  const std::vector<double>& pore_volumes() const { return pore_; }
   double porosity(std::size_t cell) const { return pore_[cell] / grid_.cell_volume(); }
   // PV / V_solid; +infinity for a cell without solid.
   double void_ratio(std::size_t cell) const;
@@ -142,6 +159,7 @@ class PoreWaterGrid {
   double stable_step_for(const std::vector<double>& pore) const;
   int substeps_for(double dt, double limit) const;
   bool has_neighbour(std::size_t cell, int axis, int side, std::size_t& neighbour) const;
+  bool is_sealed(std::size_t cell, int axis, int side) const;  // the face on that side is sealed
 
   CellGrid grid_;
   WaterParameters params_;
@@ -149,7 +167,9 @@ class PoreWaterGrid {
   WaterTransport transport_ = WaterTransport::WithSkeleton;
   double porosity_cap_ = 0.6;
   int max_explicit_substeps_ = 100;
+  int threads_ = 1;
   bool drained_[6] = {false, false, false, false, false, false};
+  std::vector<char> sealed_[3];  // per axis, per face plane 0..n: 1 if sealed
   bool have_pore_volume_ = false;
 
   std::vector<double> pressure_, solid_, pore_, inflow_;
@@ -157,7 +177,8 @@ class PoreWaterGrid {
   SolidFaceFlux face_flux_;
   ParticleCellShares shares_;
   std::vector<char> prescribed_;
-  std::vector<Face> faces_;                // face-adjacent pairs, each physical face once
+  std::vector<Face> faces_;                // face-adjacent pairs that conduct, each physical face once
+  std::vector<Face> carrying_faces_;       // all face-adjacent pairs, sealed ones too: carried water
   std::vector<DrainedFace> drained_faces_;
   std::vector<double> flow_;               // scratch for the explicit update
   std::unique_ptr<ImplicitSolver> solver_;
