@@ -1,8 +1,8 @@
 #pragma once
 // The settled bed the benchmarks time: the peers' packing case (../shared/peers), N log-normal
 // spheres (median 1 mm, sigma 0.25, clip [0.6, 1.6] mm, 2650 kg/m3) deposited in a box Lx = Ly =
-// 20 mm sqrt(N / 1000), periodic in x, walls in y, floor at z = 0. Shared by liqdem_packing_bench
-// and liqdem_water_bench.
+// 20 mm sqrt(N / 1000), periodic in x, walls in y, floor at z = 0. Shared by liqdem_packing_bench,
+// liqdem_water_bench and liqdem_kernels_bench.
 #include <filesystem>
 
 #include "core/geometry/Domain.hpp"
