@@ -10,6 +10,7 @@
 
 #include "cli/ProgressDisplay.hpp"
 #include "core/output/FigurePlotter.hpp"
+#include "core/verification/VerificationReport.hpp"
 #include "server/queue/Job.hpp"
 #include "cli/ServiceClient.hpp"
 
@@ -39,6 +40,11 @@ struct Options {
   int limit = 50;
   int offset = 0;
   int threads = 0;
+  bool quick = false;
+  bool no_stability = false;
+  std::vector<std::string> cases;
+  std::filesystem::path report = "docs/verification.md";
+  std::string report_format = "svg";
 };
 
 nlohmann::json read_case(const std::filesystem::path& file) {
@@ -264,6 +270,17 @@ class Commands {
     return kExitOk;
   }
 
+  int verify() {
+    verification::VerifyOptions v;
+    v.quick = options_.quick;
+    v.stability = !options_.no_stability;
+    v.only = options_.cases;
+    v.report = options_.report;
+    v.format = parse_figure_format(options_.report_format);
+    const verification::VerifySummary summary = verification::run_verify(v, streams_.out);
+    return summary.passed() ? kExitOk : kExitJobFailed;
+  }
+
  private:
   ServiceClient connect() const { return ServiceClient(options_.server, options_.token); }
 
@@ -354,6 +371,17 @@ int liqdem_main(int argc, const char* const* argv, service::CaseRunner& runner,
       ->check(CLI::IsMember({"png", "svg"}))
       ->capture_default_str();
 
+  auto* verify = app.add_subcommand(
+      "verify", "run the analytical cases over resolution sweeps and the stability matrix; write the report");
+  verify->add_flag("--quick", options.quick, "short sweeps and the small stability matrix (about a minute)");
+  verify->add_flag("--no-stability", options.no_stability, "skip the stability matrix");
+  verify->add_option("--case", options.cases, "run only these cases (repeatable)");
+  verify->add_option("-o,--output", options.report, "report file; plots go into a folder named after it")
+      ->capture_default_str();
+  verify->add_option("--format", options.report_format, "plot format")
+      ->check(CLI::IsMember({"png", "svg"}))
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -370,6 +398,7 @@ int liqdem_main(int argc, const char* const* argv, service::CaseRunner& runner,
     if (cancel->parsed()) return commands.cancel();
     if (run->parsed()) return commands.run();
     if (validate->parsed()) return commands.validate();
+    if (verify->parsed()) return commands.verify();
     return commands.plot();
   } catch (const ServiceRefused& refused) {
     if (refused.body.contains("errors")) {

@@ -1,6 +1,6 @@
 #pragma once
 // The `liqdem` command line: talks to liqdemd (submit, list, status, wait, fetch, cancel) and
-// works locally with the core (run, validate, plot). The executable passes the core's
+// works locally with the core (run, validate, plot, verify). The executable passes the core's
 // CaseRunner; tests pass a scripted stand-in and capture the output.
 #include <atomic>
 #include <ostream>

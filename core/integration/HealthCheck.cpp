@@ -1,5 +1,7 @@
 #include "core/integration/HealthCheck.hpp"
 
+#include "core/integration/EnergyBalance.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -44,6 +46,20 @@ void check_run_health(const Simulation& sim) {
     else msg << "particle " << deepest.j << " (type " << static_cast<int>(p.type[deepest.j]) << ")";
     msg << " by " << deepest.ratio << " of the smaller radius (limit " << kMaxOverlapRatio
         << "); the load is too large for the contact stiffness or the time step";
+    throw std::runtime_error(msg.str());
+  }
+  const EnergyBalance balance = energy_balance(sim);
+  if (balance.relative() > kEnergyGrowthMargin) {
+    std::size_t fastest = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.mass[i] * p.velocity[i].squaredNorm() > p.mass[fastest] * p.velocity[fastest].squaredNorm()) fastest = i;
+    std::ostringstream msg;
+    msg << "blow-up at step " << sim.steps_done() << " (t = " << sim.time() << " s): energy growth: the grains hold "
+        << balance.growth() << " J more than their starting energy " << balance.initial
+        << " J plus the work done on them " << balance.work << " J, " << balance.relative()
+        << " of the energy moved (limit " << kEnergyGrowthMargin << "); fastest particle " << fastest << " (type "
+        << static_cast<int>(p.type[fastest]) << ") at " << p.velocity[fastest].norm()
+        << " m/s; the time step is too large for the stiffness or a load";
     throw std::runtime_error(msg.str());
   }
 }

@@ -9,7 +9,8 @@ inline constexpr double kMaxOverlapRatio = 0.5;
 
 // Throws std::runtime_error naming the step, the cause and the particle when the state is no
 // longer physical: a non-finite position or velocity, a particle thrown more than a domain size
-// out of the box, or an overlap past kMaxOverlapRatio.
+// out of the box, an overlap past kMaxOverlapRatio, or energy growth past kEnergyGrowthMargin
+// (core/integration/EnergyBalance.hpp).
 void check_run_health(const Simulation& sim);
 
 }  // namespace liqdem

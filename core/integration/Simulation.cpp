@@ -131,6 +131,10 @@ void Simulation::prepare() {
     sum_group_forces();
     forces_current_ = true;
   }
+  if (!energy_origin_set_) {
+    initial_energy_ = energy();
+    energy_origin_set_ = true;
+  }
 }
 
 void Simulation::rebuild_neighbours() {
@@ -375,13 +379,18 @@ void Simulation::finish_kick() {
 
 void Simulation::step() {
   if (!prepared_) prepare();
+  work_.begin_step(groups_, walls_);
   kick_drift();
+  work_.mark_half_step(groups_);
   add_contact_forces(dt_);
   if (!models_.empty()) {
+    work_.save_forces(particles_);
     StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
     for (auto& m : models_) m->add_forces(ctx);
+    work_.add_model_work(particles_, dt_);
   }
   finish_kick();
+  work_.end_step(groups_, walls_, dt_);
   ++steps_;
 }
 

@@ -9,6 +9,7 @@
 #include "core/contact/NeighbourList.hpp"
 #include "core/geometry/Domain.hpp"
 #include "core/geometry/ParticleArrays.hpp"
+#include "core/integration/ExternalWork.hpp"
 #include "core/integration/StepModel.hpp"
 
 namespace liqdem {
@@ -90,6 +91,10 @@ class Simulation {
   void restore_contact_history(ContactHistory history);
 
   EnergyBudget energy() const;
+  // Energy when the run was first prepared, and the work done on the grains since by models,
+  // moving walls and rigid groups (core/integration/ExternalWork.hpp).
+  const EnergyBudget& initial_energy() const { return initial_energy_; }
+  const ExternalWorkMeter& external_work() const { return work_; }
   // Number of touching pairs (overlap > 0), and the deepest overlap over the smaller radius
   // with the particles involved (j == kWall for a wall).
   static constexpr std::size_t kWall = static_cast<std::size_t>(-1);
@@ -164,6 +169,9 @@ class Simulation {
   std::vector<std::size_t> thread_begin_;  // pair-balanced particle ranges
   std::vector<Vec3> group_eval_;
   std::optional<ContactHistory> pending_history_;           // predicted end-of-step group velocities
+  ExternalWorkMeter work_;
+  EnergyBudget initial_energy_;
+  bool energy_origin_set_ = false;
 };
 
 }  // namespace liqdem

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/integration/EnergyBalance.hpp"
 #include "core/output/ResultReader.hpp"
 #include "core/scene/CaseRun.hpp"
 #include "core/stages/BoilingStage.hpp"
 #include "core/stages/CaseScene.hpp"
 #include "core/stages/PackingStage.hpp"
+#include "core/stages/RunLimits.hpp"
 #include "core/stages/TorsionShearStage.hpp"
 
 namespace liqdem {
@@ -57,6 +59,7 @@ RunSummary run_case(const nlohmann::json& case_json, const RunOptions& options) 
   const auto wall_start = std::chrono::steady_clock::now();
   RunnableScene scene = build_scene(c, start ? &*start : nullptr, options.threads);
   Simulation& sim = *scene.sim;
+  refuse_beyond_limits(c, scene);
   const long long steps_before = sim.steps_done();
 
   // A result named into a folder that does not exist yet gets the folder (results/x.h5).
@@ -110,6 +113,9 @@ RunSummary run_case(const nlohmann::json& case_json, const RunOptions& options) 
   const EnergyBudget e = sim.energy();
   run.diagnostics["energy_kinetic_j"] = e.translational + e.rotational;
   run.diagnostics["energy_elastic_j"] = e.elastic;
+  const EnergyBalance balance = energy_balance(sim);
+  run.diagnostics["external_work_j"] = balance.work;
+  run.diagnostics["energy_residual"] = balance.relative();
   if (scene.water) {
     const WaterVolumeBalance& b = scene.water->grid().balance();
     run.diagnostics["water_injected_m3"] = b.injected;

@@ -10,31 +10,12 @@
 
 #include "core/geometry/LogNormalRadii.hpp"
 #include "core/integration/Simulation.hpp"
+#include "core/verification/ContactCases.hpp"
 
 namespace liqdem {
 namespace {
 
-// Non-overlapping spheres on a jittered lattice inside [lo, hi] with random velocities.
-ParticleArrays random_gas(int per_side, const Vec3& lo, const Vec3& hi, double r_max,
-                          double speed, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  LogNormalRadii radii{0.8 * r_max, 0.2, 0.5 * r_max, r_max};
-  const std::vector<double> r = radii.draw(per_side * per_side * per_side, seed);
-  const Vec3 pitch = (hi - lo) / per_side;
-  ParticleArrays p;
-  std::size_t n = 0;
-  for (int a = 0; a < per_side; ++a)
-    for (int b = 0; b < per_side; ++b)
-      for (int c = 0; c < per_side; ++c) {
-        const Vec3 centre = lo + pitch.cwiseProduct(Vec3(a + 0.5, b + 0.5, c + 0.5));
-        const Vec3 room = 0.5 * pitch - Vec3::Constant(r[n]);
-        const Vec3 jitter = room.cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
-        p.add(centre + 0.9 * jitter, r[n], 2650, speed * Vec3(u(rng), u(rng), u(rng)));
-        ++n;
-      }
-  return p;
-}
+using verification::random_gas;
 
 ContactParameters elastic(double mu) {
   ContactParameters c;
@@ -64,22 +45,12 @@ std::vector<PlaneWall> box_walls(const Vec3& lo, const Vec3& hi, bool x_walls) {
 // collision's O(dt^2) error has no preferred sign and the total wanders without secular drift.
 // At a quarter of the stable limit (~20 steps per contact of the stiffest pair) the measured
 // excursion over 1e5 steps and ~10^4 collisions is ~5e-5, inside the 1e-4; at half the
-// limit it is ~3e-4, which is why this test fixes the step.
+// limit it is ~3e-4, which is why this test fixes the step. The scene is
+// core/verification/ContactCases.hpp's energy_drift, which `liqdem verify` sweeps.
 TEST(Assembly, UndampedFrictionlessEnergyIsConserved) {
-  const Vec3 lo(0, 0, 0), hi(0.02, 0.02, 0.02);
-  SimulationSettings s;
-  s.threads = 1;
-  s.time_step_safety = 0.25;
-  Simulation sim(Domain{lo, hi, false}, random_gas(5, lo, hi, 1.5e-3, 0.3, 7), elastic(0.0),
-                 box_walls(lo, hi, true), s);
-  const double e0 = sim.energy().total();
-  double worst = 0;
-  for (int block = 0; block < 100; ++block) {
-    sim.run(1000);
-    worst = std::max(worst, std::abs(sim.energy().total() - e0) / e0);
-  }
-  EXPECT_LE(worst, 1e-4);
-  EXPECT_GT(sim.neighbours().builds(), 10u) << "particles must have moved and collided";
+  const verification::EnergyDrift drift = verification::energy_drift(0.25, 100000);
+  EXPECT_LE(drift.worst, 1e-4);
+  EXPECT_GT(drift.builds, 10u) << "particles must have moved and collided";
 }
 
 std::set<std::pair<std::size_t, std::size_t>> brute_force_contacts(const ParticleArrays& p,

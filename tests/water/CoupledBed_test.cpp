@@ -1,217 +1,21 @@
 // Pore water coupled to the DEM (issue 3): undrained loading against Skempton's B, Terzaghi
 // consolidation with a drained top, and the upward-seepage heave gradient against Terzaghi's
-// critical gradient.
-//
-// The bed is a simple-cubic stack of equal spheres touching along x, y and z: its skeleton is
-// linear elastic (contacts only along the axes, so no contact slides), with constrained modulus
-// kn / d. A random frictional packing creeps under a constant load (measured: its plate kept
-// moving by a third of the drained response), so a modulus measured on one loading path would
-// not apply to another and the comparisons would test the packing, not the water.
+// critical gradient. The scenes (a simple-cubic stack with a linear skeleton) are
+// core/verification/CoupledBedCases.hpp's, which `liqdem verify` runs too.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <memory>
-#include <numbers>
 
-#include "core/integration/Simulation.hpp"
-#include "core/water/PoreWaterCoupling.hpp"
-#include "core/water/SkemptonB.hpp"
+#include "core/verification/CoupledBedCases.hpp"
 
 using namespace liqdem;
+using namespace liqdem::verification;
 
 namespace {
 
-constexpr double kCell = 5e-3;      // m: the cell edge, five diameters
-constexpr double kD = 1e-3;         // m: sphere diameter
-constexpr int kCells = 6;           // water cells in the column's height
-constexpr double kGridTop = kCells * kCell;
-// The base wall sits below the grid so that every cell face lies delta above a layer's centre,
-// delta^2 = r^2 - 4 r^3 / (3 d): there a face cuts the same solid fraction as the bed's volume
-// holds, as any plane through a random packing does on average (Delesse), so the paper's
-// fixed-cell transport, which depends on it, is seen as it would be in a random bed.
-const double kWallZ = -(0.5e-3 - std::sqrt(0.25e-6 - 4 * 0.125e-9 / (3 * 1e-3)));
-constexpr double kDensity = 2650;   // kg/m^3
-constexpr double kKn = 5e3;         // N/m
-constexpr double kArea = kCell * kCell;
-constexpr double kGammaW = 9810.0;
-constexpr double pi = std::numbers::pi;
-
 double elapsed(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-ContactParameters contacts() {
-  ContactParameters c;
-  c.source = StiffnessSource::Direct;
-  c.normal_stiffness = kKn;
-  c.shear_stiffness = 0.8 * kKn;
-  c.damping_ratio = 0.3;
-  c.friction = 0.5;
-  c.wall_friction = 0.0;  // frictionless walls: the vertical stress is the same at every depth
-  return c;
-}
-
-// Mass-proportional viscous damping, -alpha m v, only to bring the test beds to rest in few
-// steps; it vanishes at rest, so it changes no equilibrium the tests measure.
-class ViscousDamping : public StepModel {
- public:
-  explicit ViscousDamping(double alpha) : alpha_(alpha) {}
-  std::string name() const override { return "test_damping"; }
-  void add_forces(StepContext& ctx) override {
-    ParticleArrays& p = ctx.particles;
-    for (std::size_t i = 0; i < p.size(); ++i) p.force[i] -= alpha_ * p.mass[i] * p.velocity[i];
-  }
-
- private:
-  double alpha_;
-};
-
-// 5 x 5 spheres per layer (periodic x, walls at y = 0 and y = kCell), layers from the base wall up.
-ParticleArrays cubic_bed(int layers) {
-  ParticleArrays p;
-  for (int k = 0; k < layers; ++k)
-    for (int j = 0; j < 5; ++j)
-      for (int i = 0; i < 5; ++i) p.add(Vec3((i + 0.5) * kD, (j + 0.5) * kD, kWallZ + (k + 0.5) * kD), kD / 2, kDensity);
-  return p;
-}
-
-std::unique_ptr<Simulation> column(ParticleArrays particles, const Vec3& gravity, double damping) {
-  Domain d;
-  d.lo = Vec3(0, 0, kWallZ);
-  d.hi = Vec3(kCell, kCell, 2 * kGridTop);
-  d.periodic_x = true;
-  std::vector<PlaneWall> walls;
-  walls.emplace_back("y_lo", Vec3::Zero(), Vec3::UnitY());
-  walls.emplace_back("y_hi", Vec3(0, kCell, 0), -Vec3::UnitY());
-  walls.emplace_back("base", Vec3(0, 0, kWallZ), Vec3::UnitZ());
-  SimulationSettings s;
-  s.gravity = gravity;
-  s.threads = 1;
-  auto sim = std::make_unique<Simulation>(d, std::move(particles), contacts(), std::move(walls), s);
-  sim->add_model(std::make_unique<ViscousDamping>(damping));
-  return sim;
-}
-
-WaterParameters water(double Ew, double k, double gamma_w = kGammaW) {
-  WaterParameters w;
-  w.bulk_modulus = Ew;
-  w.permeability = k;
-  w.unit_weight = gamma_w;
-  return w;
-}
-
-// ---- Loading under a plate: the top layer (straddling the grid top) moves as one rigid body,
-// vertically only, carrying the applied stress; gravity off.
-
-constexpr int kLayers = 31;          // 30 in the grid, the plate layer straddling its top
-constexpr double kPreload = 10e3;    // Pa
-constexpr double kIncrement = 2e3;   // Pa
-constexpr double kDamping = 2000.0;  // 1/s, about the bed's fundamental frequency
-constexpr long kSettle = 3000;       // steps for the damped bed to come to rest
-// Springs in series from the wall to the plate: kLayers contacts of one diameter each.
-constexpr double kStackHeight = kLayers * kD;
-
-struct PlateBed {
-  std::unique_ptr<Simulation> sim;
-  std::size_t plate = 0;
-  PoreWaterCoupling* water = nullptr;
-
-  double plate_z() const { return sim->particles().position[sim->groups()[plate].members.front()].z(); }
-  void set_stress(double sigma) { sim->groups()[plate].external_force = Vec3(0, 0, -sigma * kArea); }
-};
-
-struct Preloaded {
-  ParticleArrays particles;
-  ContactHistory history;
-};
-
-PlateBed plate_bed(ParticleArrays particles) {
-  PlateBed b;
-  b.sim = column(std::move(particles), Vec3::Zero(), kDamping);
-  RigidGroup plate;
-  plate.name = "plate";
-  for (std::uint32_t i = 25 * (kLayers - 1); i < 25 * kLayers; ++i) plate.members.push_back(i);
-  plate.prescribed_velocity[0] = [](double) { return 0.0; };
-  plate.prescribed_velocity[1] = [](double) { return 0.0; };
-  b.plate = b.sim->add_group(std::move(plate));
-  b.set_stress(kPreload);
-  return b;
-}
-
-// The bed at rest under the preload, shared by the tests.
-const Preloaded& preloaded() {
-  static const Preloaded state = [] {
-    const auto t0 = std::chrono::steady_clock::now();
-    PlateBed b = plate_bed(cubic_bed(kLayers));
-    b.sim->run(2 * kSettle);
-    std::printf("preload: %zu particles, dt %.3g s, KE %.3g J, %.1f s wall\n", b.sim->particles().size(),
-                b.sim->time_step(), b.sim->energy().translational, elapsed(t0));
-    Preloaded s{b.sim->particles(), b.sim->contact_history()};
-    std::fill(s.particles.group.begin(), s.particles.group.end(), -1);
-    return s;
-  }();
-  return state;
-}
-
-PlateBed continue_preloaded(std::unique_ptr<PoreWaterCoupling> water) {
-  PlateBed b = plate_bed(preloaded().particles);
-  b.sim->restore_contact_history(preloaded().history);
-  if (water) {
-    b.water = water.get();
-    b.sim->add_model(std::move(water));
-  }
-  return b;
-}
-
-// The water grid under the plate: its top face (inside the plate layer) is drained.
-std::unique_ptr<PoreWaterCoupling> grid_under_plate(double Ew, double k, WaterTransport transport) {
-  Domain d;
-  d.hi = Vec3(kCell, kCell, kGridTop);
-  d.periodic_x = true;
-  PoreWaterGrid grid(d, kCell, water(Ew, k), WaterUpdate::Implicit);
-  grid.set_drained(DomainFace::ZHigh);
-  grid.set_transport(transport);
-  return std::make_unique<PoreWaterCoupling>(std::move(grid));
-}
-
-// Drained constrained modulus of the skeleton, measured on the increment the tests apply.
-struct Skeleton {
-  double modulus;   // M = d sigma / d eps
-  double porosity;  // mean over the water cells
-};
-
-const Skeleton& skeleton() {
-  static const Skeleton s = [] {
-    PlateBed b = continue_preloaded(nullptr);
-    const double z0 = b.plate_z();
-    b.set_stress(kPreload + kIncrement);
-    b.sim->run(kSettle);
-    Skeleton sk;
-    sk.modulus = kIncrement / ((z0 - b.plate_z()) / kStackHeight);
-    Domain d;
-    d.hi = Vec3(kCell, kCell, kGridTop);
-    d.periodic_x = true;
-    PoreWaterGrid probe(d, kCell, water(1e6, 0.0));
-    probe.reset_pore_volume(b.sim->particles());
-    sk.porosity = 0;
-    for (std::size_t c = 0; c < probe.cells().cell_count(); ++c) sk.porosity += probe.porosity(c) / kCells;
-    std::printf("drained increment: M = %.5g Pa (kn / d = %.5g), n = %.4f\n", sk.modulus, kKn / kD, sk.porosity);
-    return sk;
-  }();
-  return s;
-}
-
-// Pore-volume-weighted mean excess pressure of the grid.
-double mean_pressure(const PoreWaterGrid& g) {
-  double sum = 0, volume = 0;
-  for (std::size_t c = 0; c < g.cells().cell_count(); ++c) {
-    sum += g.pressure(c) * g.pore_volume(c);
-    volume += g.pore_volume(c);
-  }
-  return sum / volume;
 }
 
 }  // namespace
@@ -219,7 +23,11 @@ double mean_pressure(const PoreWaterGrid& g) {
 TEST(CoupledBed, SkeletonIsTheLinearStack) {
   // Sanity of the fixture: 31 springs kn in series over 31 diameters give M = kn / d; the
   // contacts are linear, so only the settling (damped to rest) limits it: 1 %.
-  EXPECT_NEAR(skeleton().modulus, kKn / kD, 0.01 * kKn / kD);
+  const auto t0 = std::chrono::steady_clock::now();
+  const CoupledBedSkeleton& s = coupled_bed_skeleton();
+  std::printf("drained increment: M = %.5g Pa (kn / d = %.5g), n = %.4f (%.1f s wall)\n", s.modulus, s.stack_modulus,
+              s.porosity, elapsed(t0));
+  EXPECT_NEAR(s.modulus, s.stack_modulus, 0.01 * s.stack_modulus);
 }
 
 TEST(CoupledBed, UndrainedLoadingGivesSkemptonsB) {
@@ -230,40 +38,17 @@ TEST(CoupledBed, UndrainedLoadingGivesSkemptonsB) {
   // boundary layer where the drained face's pressure drop loads the grains (spread over a cell
   // rather than at the face, so that cell compresses more), the bottom cell the base wall's
   // offset below the grid. 5 %: the issue's tolerance.
-  const Skeleton& s = skeleton();
-  const double Ew = s.porosity * s.modulus;
-  const double B = skempton_B(s.porosity, s.modulus, Ew);
   for (WaterTransport transport : {WaterTransport::WithSkeleton, WaterTransport::FixedCells}) {
-    PlateBed b = continue_preloaded(grid_under_plate(Ew, 0.0, transport));
-    b.sim->run(10);
-    b.set_stress(kPreload + kIncrement);
-    b.sim->run(kSettle);
-    const PoreWaterGrid& g = b.water->grid();
-    double interior = 0;
-    for (int c = 1; c < kCells - 1; ++c) interior += g.pressure(c) / (kCells - 2);
+    const UndrainedLoading u = undrained_loading(transport);
     const bool skeleton_transport = transport == WaterTransport::WithSkeleton;
     std::printf("undrained, %s: interior P / d sigma = %.4f, Skempton's B = %.4f (bottom cell %.4f, top cell %.4f)\n",
-                skeleton_transport ? "water with the skeleton" : "fixed cells (paper)    ", interior / kIncrement, B,
-                g.pressure(0) / kIncrement, g.pressure(kCells - 1) / kIncrement);
+                skeleton_transport ? "water with the skeleton" : "fixed cells (paper)    ", u.interior_ratio, u.B,
+                u.bottom_cell, u.top_cell);
     if (skeleton_transport) {
-      EXPECT_NEAR(interior / kIncrement, B, 0.05 * B);
+      EXPECT_NEAR(u.interior_ratio, u.B, 0.05 * u.B);
     }
   }
 }
-
-namespace {
-
-// Terzaghi's average degree of consolidation for a layer drained on one side.
-double terzaghi_U(double T) {
-  double sum = 0;
-  for (int m = 0; m < 200; ++m) {
-    const double M = (2 * m + 1) * std::numbers::pi / 2;
-    sum += 2 / (M * M) * std::exp(-M * M * T);
-  }
-  return 1 - sum;
-}
-
-}  // namespace
 
 TEST(CoupledBed, ConsolidationFollowsTerzaghi) {
   // A step load on the plate, drainage through the top face only. With compressible water the
@@ -272,32 +57,17 @@ TEST(CoupledBed, ConsolidationFollowsTerzaghi) {
   // c_v t / H^2, H the grid height. M is the measured drained modulus. Tolerance 0.05 in U over
   // T = 0.1 .. 1: the DEM needs ~1 ms (T ~ 0.025) to reach the undrained state after the step,
   // which shifts the early curve by up to ~0.04; six cells add ~0.01 (the column test above).
-  const Skeleton& s = skeleton();
-  const double Ew = 9 * s.porosity * s.modulus;  // B = 0.9
-  const double B = skempton_B(s.porosity, s.modulus, Ew);
-  const double t_c = 0.04;  // s, H^2 / c_v
-  const double cv = kGridTop * kGridTop / t_c;
-  const double k = cv * kGammaW / (s.modulus * B);
   for (WaterTransport transport : {WaterTransport::WithSkeleton, WaterTransport::FixedCells}) {
     const auto t0 = std::chrono::steady_clock::now();
-    PlateBed b = continue_preloaded(grid_under_plate(Ew, k, transport));
-    b.sim->run(10);
-    b.set_stress(kPreload + kIncrement);
-    const double start = b.sim->time();
     const bool skeleton_transport = transport == WaterTransport::WithSkeleton;
+    // The paper's transport is reported, not held to it.
+    const Consolidation c = consolidation(transport, skeleton_transport ? 1.0 : 0.3);
     std::printf("consolidation, %s (k = %.3g m/s, B = %.3f):\n     T    U model  U Terzaghi\n",
-                skeleton_transport ? "water with the skeleton" : "fixed cells (paper)", k, B);
-    double worst = 0;
-    for (double T : {0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0}) {
-      if (!skeleton_transport && T > 0.3) break;  // the paper's transport is reported, not held to it
-      while (b.sim->time() - start < T * t_c) b.sim->step();
-      const double U = 1 - mean_pressure(b.water->grid()) / (B * kIncrement);
-      std::printf("  %5.2f  %7.4f  %7.4f\n", T, U, terzaghi_U(T));
-      if (T >= 0.1) worst = std::max(worst, std::abs(U - terzaghi_U(T)));
-    }
-    std::printf("  largest |U - U_Terzaghi| from T = 0.1: %.4f (%.1f s wall)\n", worst, elapsed(t0));
+                skeleton_transport ? "water with the skeleton" : "fixed cells (paper)", c.permeability, c.B);
+    for (const ConsolidationPoint& p : c.curve) std::printf("  %5.2f  %7.4f  %7.4f\n", p.T, p.U, p.U_terzaghi);
+    std::printf("  largest |U - U_Terzaghi| from T = 0.1: %.4f (%.1f s wall)\n", c.worst, elapsed(t0));
     if (skeleton_transport) {
-      EXPECT_LE(worst, 0.05);
+      EXPECT_LE(c.worst, 0.05);
     }
   }
 }
@@ -309,60 +79,15 @@ TEST(CoupledBed, UpwardSeepageHeavesAtTerzaghisCriticalGradient) {
   // rests (elastic skeleton, quasi-static ramp), is extrapolated to zero. Terzaghi:
   // i_c = (Gs - 1)(1 - n). 10 %: the issue's tolerance for the default (BedVolume) form; the
   // paper's form is expected at Gs - 1 and reported.
-  constexpr int kBedLayers = 20;
-  const Vec3 g(0, 0, -9.81);
-  const double Gs = kDensity * 9.81 / kGammaW;
-  const double z_top = kWallZ + kBedLayers * kD;  // top of the top layer
-  const double L = z_top - kWallZ;
-  const double n = 1 - 25 * kBedLayers * (pi / 6 * kD * kD * kD) / (kArea * L);
-  const double i_c = (Gs - 1) * (1 - n);
   for (SeepageForceForm form : {SeepageForceForm::BedVolume, SeepageForceForm::ParticleVolume}) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto sim = column(cubic_bed(kBedLayers), g, kDamping);
-    sim->run(kSettle);  // settle under gravity before the water comes in
-    Domain d;
-    d.hi = Vec3(kCell, kCell, kGridTop);
-    d.periodic_x = true;
-    PoreWaterGrid grid(d, kCell, water(1e7, 1e-2), WaterUpdate::Implicit);
-    grid.set_drained(DomainFace::ZHigh);
-    grid.set_prescribed_pressure(0, 0.0);
-    auto model = std::make_unique<PoreWaterCoupling>(std::move(grid), PoreWaterCouplingOptions{form});
-    PoreWaterCoupling* water = model.get();
-    sim->add_model(std::move(model));
-    const PlaneWall& base = sim->walls()[2];
-    const double expected = form == SeepageForceForm::BedVolume ? i_c : Gs - 1;
-    // Pressure that makes the mean gradient across the bed i: the steady profile is linear from
-    // the bottom cell's centre to the drained top, with P_0 on the bed below that centre.
-    const double P_per_i = kGammaW * L * (kGridTop - 0.5 * kCell) / (z_top - 0.5 * kCell);
-    std::vector<std::pair<double, double>> samples;  // (i, wall force)
-    const long ramp = 6000;
-    double weight = 0;
-    for (long s = 0; s <= ramp; ++s) {
-      const double i = expected * (0.3 + 0.75 * s / ramp);
-      water->grid().set_prescribed_pressure(0, i * P_per_i);
-      sim->step();
-      if (s == 0) weight = -base.force_on_wall.z();
-      if (s % 100 == 0 && s > 1000) {
-        // The gradient actually present: bed bottom P_0, bed top interpolated between centres.
-        const PoreWaterGrid& wg = water->grid();
-        const double w = (z_top - 3.5 * kCell) / kCell;
-        const double p_top = (1 - w) * wg.pressure(3) + w * wg.pressure(4);
-        samples.push_back({(wg.pressure(0) - p_top) / (kGammaW * L), -base.force_on_wall.z()});
-      }
-    }
-    // Least-squares line through the samples where the bed still rests (wall force > 20 %).
-    double sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
-    for (auto [i, f] : samples)
-      if (f > 0.2 * weight) {
-        sx += i, sy += f, sxx += i * i, sxy += i * f, ++m;
-      }
-    const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
-    const double i_heave = -(sy - slope * sx) / m / slope;
+    const Heave h = upward_seepage_heave(form);
     const bool bed_volume = form == SeepageForceForm::BedVolume;
     std::printf("heave, %s form: i = %.4f; Terzaghi (Gs - 1)(1 - n) = %.4f, Gs - 1 = %.4f (n = %.4f, %d samples, %.1f s wall)\n",
-                bed_volume ? "BedVolume     " : "ParticleVolume", i_heave, i_c, Gs - 1, n, int(m), elapsed(t0));
+                bed_volume ? "BedVolume     " : "ParticleVolume", h.gradient, h.critical_gradient, h.Gs_minus_1, h.porosity,
+                h.samples, elapsed(t0));
     if (bed_volume) {
-      EXPECT_NEAR(i_heave, i_c, 0.10 * i_c);
+      EXPECT_NEAR(h.gradient, h.critical_gradient, 0.10 * h.critical_gradient);
     }
   }
 }

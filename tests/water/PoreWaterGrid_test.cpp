@@ -8,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "core/verification/WaterCases.hpp"
 #include "core/water/SolidVolumeInCell.hpp"
 
 using namespace liqdem;
@@ -39,43 +40,8 @@ ParticleArrays sphere_per_cell(const CellGrid& g, double radius_fraction) {
   return p;
 }
 
-// Excess pressure of Terzaghi's 1-D consolidation (uniform initial P0, drained at distance
-// zeta = 0, impermeable at zeta = H): P / P0 = sum 2/M sin(M zeta/H) exp(-M^2 T), M = (2m+1) pi/2.
-double terzaghi(double zeta_over_H, double T) {
-  double u = 0.0;
-  for (int m = 0; m < 400; ++m) {
-    const double M = (2 * m + 1) * pi / 2;
-    u += 2.0 / M * std::sin(M * zeta_over_H) * std::exp(-M * M * T);
-  }
-  return u;
-}
-
-// Column of N cells (1 x 1 x N), drained top, fixed particles, uniform initial excess pressure.
-// Returns the largest |P - P_exact| / P0 over the cells at T = 0.05, 0.1, 0.2, 0.5, 1.
-double column_error(int N, double dt_T, WaterUpdate update) {
-  const double H = 1.0, h = H / N, P0 = 1000.0;
-  const WaterParameters w = water(1e6, 1e-2, 1e4);
-  PoreWaterGrid grid(box(Vec3(h, h, H)), h, w, update);
-  grid.set_max_explicit_substeps(1);
-  grid.set_drained(DomainFace::ZHigh);
-  const ParticleArrays particles = sphere_per_cell(grid.cells(), 0.3);
-  grid.reset_pore_volume(particles);
-  for (std::size_t c = 0; c < grid.cells().cell_count(); ++c) grid.set_pressure(c, P0);
-  const double n = grid.porosity(0);
-  const double c = w.permeability * w.bulk_modulus / (w.unit_weight * n);
-  const double t_unit = H * H / c;  // T = t / t_unit
-  double error = 0.0;
-  long step = 0;
-  for (double T : {0.05, 0.1, 0.2, 0.5, 1.0}) {
-    const long target = std::lround(T / dt_T);
-    for (; step < target; ++step) grid.advance(particles, dt_T * t_unit);
-    for (std::size_t cell = 0; cell < grid.cells().cell_count(); ++cell) {
-      const double zeta = H - grid.cells().centre(cell).z();
-      error = std::max(error, std::abs(grid.pressure(cell) / P0 - terzaghi(zeta / H, step * dt_T)));
-    }
-  }
-  return error;
-}
+// Terzaghi's column: core/verification/WaterCases.hpp, which `liqdem verify` sweeps too.
+using verification::column_diffusion_error;
 
 }  // namespace
 
@@ -233,8 +199,8 @@ TEST(PoreWaterGrid, ImplicitIsStableWithRealWaterAndHighPermeability) {
 TEST(PoreWaterGrid, ColumnDiffusionMatchesTerzaghiFourierSeries) {
   // Cell-centred finite volumes are second order in h; backward Euler first order in dt. At 20
   // cells and dT = 1e-3 both errors are well under the 1 % the issue asks for.
-  const double implicit_error = column_error(20, 1e-3, WaterUpdate::Implicit);
-  const double explicit_error = column_error(20, 1.0 / 1000, WaterUpdate::Explicit);  // limit: dT = 1/800
+  const double implicit_error = column_diffusion_error(20, 1e-3, WaterUpdate::Implicit);
+  const double explicit_error = column_diffusion_error(20, 1.0 / 1000, WaterUpdate::Explicit);  // limit: dT = 1/800
   std::printf("column N = 20: max |P - P_exact| / P0 implicit %.2e, explicit %.2e\n", implicit_error, explicit_error);
   EXPECT_LE(implicit_error, 0.01);
   EXPECT_LE(explicit_error, 0.01);
@@ -245,7 +211,7 @@ TEST(PoreWaterGrid, ColumnDiffusionConvergesWithCellSizeAndTimeStep) {
   double previous = 1.0;
   for (int N : {10, 20, 40, 80}) {
     const double dT = 0.05 / std::ceil(0.05 / (0.4 / (N * N)));
-    const double e = column_error(N, dT, WaterUpdate::Explicit);
+    const double e = column_diffusion_error(N, dT, WaterUpdate::Explicit);
     std::printf("%4d  %.2e  %.3e\n", N, dT, e);
     // Second order in h (dt follows h^2): halving h cuts the error ~4x once asymptotic (from
     // N = 10 on; measured 3.7x and 4.0x); 3x leaves room for the initial discontinuity.
@@ -257,7 +223,7 @@ TEST(PoreWaterGrid, ColumnDiffusionConvergesWithCellSizeAndTimeStep) {
   std::printf("   N    dT        error (implicit)\n");
   previous = 1.0;
   for (double dT : {0.01, 0.005, 0.0025, 0.00125}) {
-    const double e = column_error(40, dT, WaterUpdate::Implicit);
+    const double e = column_diffusion_error(40, dT, WaterUpdate::Implicit);
     std::printf("%4d  %.2e  %.3e\n", 40, dT, e);
     // First order in dt: halving dt should halve the error; 1.6x allows the spatial error floor.
     EXPECT_LT(e, previous / 1.6) << dT;
@@ -296,39 +262,6 @@ TEST(PoreWaterGrid, WaterCrossesThePeriodicFace) {
   EXPECT_NEAR(std::abs(grid.balance().residual()), 0.0, 1e-20);
 }
 
-namespace {
-
-// Periodic-x box with moving particles, closed (no drained face, no source).
-double closed_system_residual(WaterUpdate update, double Ew, double k, double& moved_volume) {
-  const double h = 0.01;
-  PoreWaterGrid grid(box(Vec3(0.04, 0.03, 0.03), true), h, water(Ew, k), update);
-  grid.set_max_explicit_substeps(1000);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> ux(0.0, 0.04), uyz(0.002, 0.028), jitter(-2e-5, 2e-5);
-  ParticleArrays p;
-  for (int i = 0; i < 120; ++i) p.add(Vec3(ux(rng), uyz(rng), uyz(rng)), 0.0015, 2650.0);
-  grid.reset_pore_volume(p);
-  moved_volume = 0.0;
-  for (int s = 0; s < 100; ++s) {
-    const std::vector<double> before = [&] {
-      std::vector<double> v(grid.cells().cell_count());
-      for (std::size_t c = 0; c < v.size(); ++c) v[c] = grid.pore_volume(c);
-      return v;
-    }();
-    for (std::size_t q = 0; q < p.size(); ++q) {
-      p.velocity[q] = Vec3(jitter(rng), jitter(rng), jitter(rng)) / 1e-4;  // carries water too
-      p.position[q] += 1e-4 * p.velocity[q];
-    }
-    grid.advance(p, 1e-4);
-    for (std::size_t c = 0; c < before.size(); ++c) moved_volume += std::abs(grid.pore_volume(c) - before[c]);
-  }
-  EXPECT_EQ(grid.balance().injected, 0.0);
-  EXPECT_EQ(grid.balance().drained, 0.0);
-  return grid.balance().residual();
-}
-
-}  // namespace
-
 TEST(PoreWaterGrid, UndrainedCompressionOfASkeletonGivesEwTimesStrainOverPorosity) {
   // A column compressed affinely (z -> z (1 - eps), velocity -eps z / dt), k = 0. Lagrangian
   // (Skempton, rigid grains): dP = Ew eps / n. Fixed cells see only the solid entering them,
@@ -365,14 +298,13 @@ TEST(PoreWaterGrid, UndrainedCompressionOfASkeletonGivesEwTimesStrainOverPorosit
 
 TEST(PoreWaterGrid, ClosedSystemConservesWaterVolume) {
   // Stored change must be zero up to round-off of the sums of O(|dPV|) terms (1e-12 of the
-  // volume moved in and out of cells).
-  double moved = 0.0;
-  const double r_implicit = closed_system_residual(WaterUpdate::Implicit, 2.2e9, 1.0, moved);
-  std::printf("closed system, implicit Ew 2.2e9 k 1: residual %.3e m^3 of %.3e m^3 moved\n", r_implicit, moved);
-  EXPECT_LE(std::abs(r_implicit), 1e-12 * moved);
-  const double r_explicit = closed_system_residual(WaterUpdate::Explicit, 1e5, 1e-4, moved);
-  std::printf("closed system, explicit Ew 1e5 k 1e-4: residual %.3e m^3 of %.3e m^3 moved\n", r_explicit, moved);
-  EXPECT_LE(std::abs(r_explicit), 1e-12 * moved);
+  // volume moved in and out of cells). The scene: core/verification/WaterCases.hpp.
+  const double r_implicit = verification::closed_box_water_residual(WaterUpdate::Implicit, 2.2e9, 1.0);
+  std::printf("closed system, implicit Ew 2.2e9 k 1: residual %.3e of the volume moved\n", r_implicit);
+  EXPECT_LE(r_implicit, 1e-12);
+  const double r_explicit = verification::closed_box_water_residual(WaterUpdate::Explicit, 1e5, 1e-4);
+  std::printf("closed system, explicit Ew 1e5 k 1e-4: residual %.3e of the volume moved\n", r_explicit);
+  EXPECT_LE(r_explicit, 1e-12);
 }
 
 TEST(PoreWaterGrid, InjectedVolumeIsStoredOrDrained) {

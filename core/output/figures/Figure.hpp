@@ -17,6 +17,7 @@ struct PlotError : std::runtime_error {
 
 enum class CurveStyle {
   Line,     // y against x
+  LogLog,   // y against x on log-log axes, points marked (values > 0; a figure's only panel)
   Circles,  // particles: centre (x, y) and radius, drawn to scale
 };
 

@@ -57,7 +57,7 @@ std::string quoted(const std::string& text) {
 std::string terminal(FigureFormat format, const Figure& figure) {
   int height = 0;
   for (const auto& panel : figure.panels) height += panel_height_px(panel);
-  if (figure.panels.size() == 1 && figure.panels[0].style == CurveStyle::Line) height = 700;
+  if (figure.panels.size() == 1 && figure.panels[0].style != CurveStyle::Circles) height = 700;
   const std::string size = " size " + std::to_string(width_px) + "," + std::to_string(height);
   if (format == FigureFormat::Svg)
     return "set terminal svg" + size + " noenhanced font 'sans,11' background '#ffffff'\n";
@@ -115,6 +115,7 @@ void write_panel(const Panel& panel, const std::filesystem::path& data, std::ost
   } else {
     script << "set size noratio\nset autoscale xy\n";
   }
+  if (panel.style == CurveStyle::LogLog) script << "set logscale xy\nset format y '%.0e'\n";
   const bool timed = std::any_of(panel.curves.begin(), panel.curves.end(),
                                  [](const Curve& c) { return c.time.has_value(); });
   double t_lo = 0.0, t_hi = 0.0;
@@ -131,7 +132,7 @@ void write_panel(const Panel& panel, const std::filesystem::path& data, std::ost
     if (panel.style == CurveStyle::Circles)
       script << " using 1:2:3 with circles";
     else
-      script << " using 1:2 with lines lw 1.5";
+      script << " using 1:2 with " << (panel.style == CurveStyle::LogLog ? "linespoints pt 7 ps 1.2" : "lines") << " lw 1.5";
     if (curve.time && t_hi > t_lo)
       script << " lc palette frac " << (*curve.time - t_lo) / (t_hi - t_lo);
     else  // gnuplot has 8 line colours; dash patterns tell apart the curves past the eighth

@@ -1,0 +1,100 @@
+#include "core/stages/RunLimits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/stages/TorsionShearStage.hpp"
+
+namespace liqdem {
+
+namespace {
+
+double stage_length(const StageSpec& s) {
+  if (const auto* t = std::get_if<TorsionShearLoading>(&s.loading)) return torsion_shear_duration(*t);
+  return s.end.time;
+}
+
+void refuse_stress(const StageSpec& stage, const TorsionShearLoading& load, const Simulation& sim) {
+  const ParticleArrays& p = sim.particles();
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto mid = order.begin() + order.size() / 2;
+  std::nth_element(order.begin(), mid, order.end(), [&](std::size_t a, std::size_t b) { return p.radius[a] < p.radius[b]; });
+  const std::size_t i = *mid;
+  const double r = p.radius[i];
+  const double kn = sim.contact_law().normal_stiffness(i, i);
+  const double E = sim.contact_law().parameters().young_modulus;
+  const double area = sim.domain().size().x() * sim.domain().size().y();
+  auto refuse = [&](const char* what, double stress, double ratio, double limit, const char* why) {
+    std::ostringstream msg;
+    msg << "refused before the run: stage '" << stage.name << "': the " << what << " of " << stress << " Pa would press "
+        << why << " (median grain r = " << r << " m, kn = " << kn << " N/m) by " << ratio << " of its radius, beyond the limit "
+        << limit << "; stiffen the grains (young_modulus above " << E * ratio / limit << " Pa) or lower the "
+        << what << " below " << stress * limit / ratio << " Pa";
+    throw std::invalid_argument(msg.str());
+  };
+  const double plate = load.vertical_stress * area / (kn * r);
+  if (plate > kMaxPlateOverlapRatio)
+    refuse("vertical_stress", load.vertical_stress, plate, kMaxPlateOverlapRatio,
+           "the whole plate load onto the single grain the rigid plate may rest on");
+  const double side = load.confining_pressure * M_PI * r * r / (kn * r);
+  if (side > kMaxStaticOverlapRatio)
+    refuse("confining_pressure", load.confining_pressure, side, kMaxStaticOverlapRatio, "a side element");
+}
+
+void refuse_explicit_water(const StageSpec& stage, const WaterSpec& w, Simulation& sim, const Domain& box,
+                           double cell_size) {
+  PoreWaterGrid probe(box, cell_size, {w.bulk_modulus, w.permeability, w.unit_weight}, WaterUpdate::Explicit);
+  for (DomainFace face : w.drained_faces) probe.set_drained(face);
+  probe.set_drained(DomainFace::ZHigh);  // torsion consolidation drains the top
+  probe.reset_pore_volume(sim.particles());
+  double porosity = 1;
+  for (std::size_t c = 0; c < probe.cells().cell_count(); ++c)
+    if (probe.solid_volume(c) > 0) porosity = std::min(porosity, probe.porosity(c));
+  const double dt = sim.time_step();
+  const double compaction = std::max(1.0, porosity / kDensestPorosity);
+  try {
+    probe.explicit_substeps(dt * compaction);
+  } catch (const std::runtime_error& e) {
+    std::ostringstream msg;
+    msg << "refused before the run: stage '" << stage.name << "' (Ew = " << w.bulk_modulus << " Pa, k = " << w.permeability
+        << " m/s): with the bed compacted to porosity " << kDensestPorosity << ", " << e.what();
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+}  // namespace
+
+void refuse_beyond_limits(const CaseDescription& c, RunnableScene& scene) {
+  Simulation& sim = *scene.sim;
+  double steps = 0;
+  for (const StageSpec& stage : c.stages) {
+    const std::optional<WaterSpec> w = scene.water ? stage_water(c, stage) : std::nullopt;
+    if (w) {
+      apply_stage_water(*scene.water, *w);
+      sim.models_changed();
+    }
+    const double dt = sim.time_step();
+    steps += stage_length(stage) / dt;
+    if (steps > kMaxRunSteps) {
+      std::ostringstream msg;
+      msg << "refused before the run: up to stage '" << stage.name << "' the case needs " << steps
+          << " steps, more than the " << kMaxRunSteps << " a run may take; the time step is " << dt
+          << " s (stable limit " << sim.stable_time_step()
+          << " s from the lightest particle and the stiffest contact): shorten the stages, narrow the radius "
+             "range or soften the grains";
+      throw std::invalid_argument(msg.str());
+    }
+    if (const auto* t = std::get_if<TorsionShearLoading>(&stage.loading)) refuse_stress(stage, *t, sim);
+    if (w && w->update == WaterUpdate::Explicit)
+      refuse_explicit_water(stage, *w, sim, c.scene.domain.box, c.scene.domain.cells->cell_size);
+  }
+  if (scene.water) {
+    apply_stage_water(*scene.water, *c.scene.water);
+    sim.models_changed();
+  }
+}
+
+}  // namespace liqdem

@@ -1,0 +1,31 @@
+#pragma once
+// Refusals a case gets before its first step, when it would break a limit of the method
+// (docs/verification.md, "Stability"): each throws std::invalid_argument naming the limit.
+#include "core/scene/CaseDescription.hpp"
+#include "core/stages/CaseScene.hpp"
+
+namespace liqdem {
+
+// Steps a run may take. Past this the stable step is absurdly small for the case's length
+// (stiff grains, a wide radius range: dt ~ sqrt(m_min / kn_max)) and the run would take days.
+inline constexpr double kMaxRunSteps = 1e7;
+// Static overlap the confining pressure may give a median side element, as a fraction of its
+// radius: Pc pi r^2 / (kn r). A fifth of HealthCheck's kMaxOverlapRatio, since force chains
+// carry several times the mean contact force.
+inline constexpr double kMaxStaticOverlapRatio = 0.1;
+// The loading plate is rigid and the bed's surface rough by about a radius, so the plate can rest
+// on a single grain while its load rises: sigma_v A / (kn r) of a median grain, at most half of
+// kMaxOverlapRatio (measured: at 1e5 Pa on the 288-element bed, E 5e7 Pa, the estimate is 0.58
+// and the run blew up with an overlap of 0.59 under the plate; at 2e4 Pa, 0.12, it runs).
+inline constexpr double kMaxPlateOverlapRatio = 0.25;
+// Lowest porosity a bed reaches by packing (random close packing of polydisperse spheres,
+// ~0.36 for equal ones): the explicit water's limit shrinks with the pore volume.
+inline constexpr double kDensestPorosity = 0.3;
+
+// Checks, stage by stage: the step count (duration / dt), the stresses against the contact
+// stiffness, and that the explicit water update keeps within its sub-step limit at the DEM step
+// with the bed compacted to kDensestPorosity and the top face drained. Leaves the scene's water
+// parameters as the case starts them.
+void refuse_beyond_limits(const CaseDescription& c, RunnableScene& scene);
+
+}  // namespace liqdem

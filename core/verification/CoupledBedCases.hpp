@@ -1,0 +1,57 @@
+#pragma once
+// Pore water coupled to the DEM on a bed whose skeleton has a known answer (SPEC §7): undrained
+// loading against Skempton's B, Terzaghi consolidation under a plate, and the upward-seepage
+// heave against Terzaghi's critical gradient. Shared by tests/water/CoupledBed_test.cpp and the
+// `liqdem verify` sweep.
+//
+// The bed is a simple-cubic stack of equal spheres touching along x, y and z: its skeleton is
+// linear elastic (contacts only along the axes, so no contact slides), with constrained modulus
+// kn / d. A random frictional packing creeps under a constant load (measured: its plate kept
+// moving by a third of the drained response), so a modulus measured on one loading path would
+// not apply to another and the comparisons would test the packing, not the water.
+#include <vector>
+
+#include "core/water/PoreWaterCoupling.hpp"
+
+namespace liqdem::verification {
+
+// Drained constrained modulus of the skeleton, measured on the increment the cases apply, and
+// the mean porosity of the water cells. Computed once (preload + increment, ~1 s).
+struct CoupledBedSkeleton {
+  double modulus;        // M = d sigma / d eps
+  double porosity;
+  double stack_modulus;  // kn / d, what 31 springs in series give
+};
+const CoupledBedSkeleton& coupled_bed_skeleton();
+
+// k = 0 and Ew = n M (B = 1/2), the plate's stress raised by an increment: the interior cells'
+// mean P / d sigma, Skempton's B, and the bottom and top cells' ratios.
+struct UndrainedLoading {
+  double interior_ratio, B, bottom_cell, top_cell;
+};
+UndrainedLoading undrained_loading(WaterTransport transport);
+
+// Terzaghi's average degree of consolidation for a layer drained on one side.
+double terzaghi_degree_of_consolidation(double T);
+
+// A step load on the plate, drained top, B = 0.9, c_v chosen so H^2 / c_v = 0.04 s: U = 1 - mean
+// P / (B d sigma) at T = 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1 up to T_max.
+struct ConsolidationPoint {
+  double T, U, U_terzaghi;
+};
+struct Consolidation {
+  double permeability, B;
+  std::vector<ConsolidationPoint> curve;
+  double worst;  // largest |U - U_Terzaghi| from T = 0.1
+};
+Consolidation consolidation(WaterTransport transport, double T_max);
+
+// 20 layers under 2 cells of water, gravity on, the bottom cell's pressure ramped: the gradient
+// at which the base wall's force, extrapolated linearly, vanishes; Terzaghi's (Gs - 1)(1 - n).
+struct Heave {
+  double gradient, critical_gradient, Gs_minus_1, porosity;
+  int samples;
+};
+Heave upward_seepage_heave(SeepageForceForm form);
+
+}  // namespace liqdem::verification

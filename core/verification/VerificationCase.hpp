@@ -1,0 +1,47 @@
+#pragma once
+// The analytical cases `liqdem verify` sweeps: each a function of one resolution parameter that
+// returns its errors against the closed form; the sweep times every run.
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace liqdem::verification {
+
+struct VerificationCase {
+  std::string name;             // file-name friendly, e.g. "impact"
+  std::string title;            // what is compared with what
+  std::string resolution_name;  // e.g. "steps per contact"
+  std::vector<std::string> error_names;
+  std::vector<double> sweep, quick_sweep;  // resolutions, coarse to fine
+  // Order p of error ~ resolution^-p that the scheme should show; 0 when the error is not set by
+  // the resolution (an exact answer, round-off, or a model error the resolution cannot remove).
+  double expected_order = 0;
+  std::string order_note;  // why that order
+  double tolerance = 0;    // largest error accepted at the finest resolution
+  std::function<std::vector<double>(double resolution)> errors;
+};
+
+struct VerificationRun {
+  double resolution = 0;
+  std::vector<double> errors;
+  double wall_seconds = 0;
+};
+
+struct VerificationResult {
+  const VerificationCase* which = nullptr;
+  std::vector<VerificationRun> runs;
+  // Per error, between consecutive runs: log(e_a / e_b) / log(res_b / res_a) (NaN for the first).
+  std::vector<std::vector<double>> orders;
+  // Per error, minus the least-squares slope of log e against log resolution over the sweep:
+  // the observed order, less sensitive than one pair to an error floor or noise (NaN for one run).
+  std::vector<double> fitted_orders;
+  bool within_tolerance = false;  // every error at the finest resolution
+};
+
+// Every case of SPEC §7 that is a function of a resolution.
+std::vector<VerificationCase> verification_cases();
+
+// Runs the case over its sweep (or quick sweep), timing each run.
+VerificationResult run_verification_case(const VerificationCase& c, bool quick);
+
+}  // namespace liqdem::verification
