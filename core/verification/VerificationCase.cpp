@@ -40,18 +40,19 @@ std::vector<VerificationCase> verification_cases() {
                      return std::vector<double>{energy_drift(1.0 / per_limit, steps - steps % 1000).worst};
                    }});
   cases.push_back({"chain_wave",
-                   "400-sphere chain, E 1e8 Pa: pulse speed vs the P- and S-wave speeds of the material",
+                   "400-sphere chain, E 1e8 Pa: pulse speed vs the chain's long-wave speed a sqrt(k / m), P and S "
+                   "(that speed is the material's to the precompression, 5e-5)",
                    "pulse length (particles)",
                    {"P wave", "S wave"},
-                   {10, 20, 40, 80},
-                   {10, 20, 40},
+                   {20, 40, 80, 160},
+                   {20, 40, 80},
                    2,
                    "lattice dispersion slows a pulse of length L by O(1/L^2)",
                    0.02,
                    [](double length) {
                      const ChainRun p = chain_wave(0, length), s = chain_wave(1, length);
-                     return std::vector<double>{std::abs(p.measured_speed / p.material_speed - 1),
-                                                std::abs(s.measured_speed / s.material_speed - 1)};
+                     return std::vector<double>{std::abs(p.measured_speed / p.chain_speed - 1),
+                                                std::abs(s.measured_speed / s.chain_speed - 1)};
                    }});
   cases.push_back({"static_overlap",
                    "sphere resting on a floor under gravity: overlap vs m g / kn",
