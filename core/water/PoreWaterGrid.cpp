@@ -88,6 +88,22 @@ void PoreWaterGrid::set_drained(DomainFace face, bool drained) {
   rebuild_topology();
 }
 
+void PoreWaterGrid::seal_faces(int axis, int index) {
+  if (axis < 0 || axis > 2) throw std::invalid_argument("water seal: axis must be 0, 1 or 2, got " + std::to_string(axis));
+  const int n = grid_.n[axis];
+  if (index < 1 || index > n - 1)
+    throw std::invalid_argument("water seal: face plane " + std::to_string(index) + " along axis " + std::to_string(axis) +
+                                " is not inside the grid (1.." + std::to_string(n - 1) + ")");
+  sealed_[axis].resize(static_cast<std::size_t>(n) + 1, 0);
+  sealed_[axis][static_cast<std::size_t>(index)] = 1;
+  rebuild_topology();
+}
+
+void PoreWaterGrid::clear_seals() {
+  for (auto& s : sealed_) s.clear();
+  rebuild_topology();
+}
+
 void PoreWaterGrid::set_inflow(std::size_t cell, double rate) {
   if (cell >= grid_.cell_count()) throw std::out_of_range("water inflow: " + cell_name(grid_, cell) + " is not in the grid");
   require(std::isfinite(rate), "inflow rate", rate, "finite (m^3/s)");
@@ -144,14 +160,24 @@ bool PoreWaterGrid::has_neighbour(std::size_t cell, int axis, int side, std::siz
   return true;
 }
 
+bool PoreWaterGrid::is_sealed(std::size_t cell, int axis, int side) const {
+  if (sealed_[axis].empty()) return false;
+  const int i = grid_.ijk(cell)[axis];
+  return sealed_[axis][static_cast<std::size_t>(side > 0 ? i + 1 : i)];
+}
+
 void PoreWaterGrid::rebuild_topology() {
   faces_.clear();
+  carrying_faces_.clear();
   drained_faces_.clear();
   for (std::size_t a = 0; a < grid_.cell_count(); ++a) {
     const auto c = grid_.ijk(a);
     for (int d = 0; d < 3; ++d) {
       std::size_t b;
-      if (has_neighbour(a, d, +1, b)) faces_.push_back({a, b, d});
+      if (has_neighbour(a, d, +1, b)) {
+        carrying_faces_.push_back({a, b, d});
+        if (!is_sealed(a, d, +1)) faces_.push_back({a, b, d});
+      }
       if (c[d] == 0 && drained_[2 * d]) drained_faces_.push_back({a, d, -1});
       if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1]) drained_faces_.push_back({a, d, +1});
     }
@@ -160,7 +186,7 @@ void PoreWaterGrid::rebuild_topology() {
 }
 
 void PoreWaterGrid::compute_pore_volume(const ParticleArrays& particles) {
-  accumulate_solid_volume(grid_, particles, solid_, shares_);
+  accumulate_solid_volume(grid_, particles, solid_, shares_, threads_);
   const double cell = grid_.cell_volume();
   for (std::size_t a = 0; a < grid_.cell_count(); ++a) {
     pore_[a] = cell - solid_[a];
@@ -175,6 +201,23 @@ void PoreWaterGrid::compute_pore_volume(const ParticleArrays& particles) {
 
 void PoreWaterGrid::reset_pore_volume(const ParticleArrays& particles) {
   compute_pore_volume(particles);
+  have_pore_volume_ = true;
+}
+
+void PoreWaterGrid::restore_pore_volume(const std::vector<double>& pore) {
+  if (pore.size() != grid_.cell_count())
+    throw std::invalid_argument("water: restoring " + std::to_string(pore.size()) + " pore volumes on a grid of " +
+                                std::to_string(grid_.cell_count()) + " cells");
+  const double cell = grid_.cell_volume();
+  for (std::size_t a = 0; a < pore.size(); ++a)
+    if (!(pore[a] > 0.0 && pore[a] <= cell)) {
+      std::ostringstream msg;
+      msg << "water: restored pore volume of " << cell_name(grid_, a) << " is " << pore[a]
+          << " m^3, expected in (0, " << cell << "] m^3 (the cell volume)";
+      throw std::invalid_argument(msg.str());
+    }
+  pore_ = pore;
+  for (std::size_t a = 0; a < pore.size(); ++a) solid_[a] = cell - pore_[a];
   have_pore_volume_ = true;
 }
 
@@ -199,14 +242,14 @@ void PoreWaterGrid::compute_carried_water(const ParticleArrays& particles, doubl
   const std::size_t n = grid_.cell_count();
   carried_.assign(n, 0.0);
   if (transport_ == WaterTransport::FixedCells) return;
-  accumulate_solid_face_flux(grid_, particles, dt, face_flux_);
+  accumulate_solid_face_flux(grid_, particles, dt, face_flux_, threads_);
   const double face = grid_.h * grid_.h;
   const double max_ratio = porosity_cap_ / (1.0 - porosity_cap_);
   auto carried = [&](double solid_area, double solid_flux) {
     if (solid_area <= 0.0) return 0.0;
     return std::min((face - solid_area) / solid_area, max_ratio) * solid_flux * dt;
   };
-  for (const Face& f : faces_) {
+  for (const Face& f : carrying_faces_) {
     const double w = carried(face_flux_.low_area[f.b][f.axis], face_flux_.low_flux[f.b][f.axis]);  // from a to b
     carried_[f.a] -= w;
     carried_[f.b] += w;
@@ -369,18 +412,20 @@ void PoreWaterGrid::face_pressure_gradients(std::vector<Vec3>& low, std::vector<
   low.assign(n, Vec3::Zero());
   high.assign(n, Vec3::Zero());
   const double h = grid_.h;
-  for (std::size_t a = 0; a < n; ++a)
+  for (std::size_t a = 0; a < n; ++a) {
+    const auto c = grid_.ijk(a);
     for (int d = 0; d < 3; ++d) {
       std::size_t b;
-      if (has_neighbour(a, d, -1, b))
-        low[a][d] = (pressure_[a] - pressure_[b]) / h;
-      else if (drained_[2 * d])
+      if (has_neighbour(a, d, -1, b)) {
+        if (!is_sealed(a, d, -1)) low[a][d] = (pressure_[a] - pressure_[b]) / h;
+      } else if (c[d] == 0 && drained_[2 * d])
         low[a][d] = pressure_[a] / (0.5 * h);
-      if (has_neighbour(a, d, +1, b))
-        high[a][d] = (pressure_[b] - pressure_[a]) / h;
-      else if (drained_[2 * d + 1])
+      if (has_neighbour(a, d, +1, b)) {
+        if (!is_sealed(a, d, +1)) high[a][d] = (pressure_[b] - pressure_[a]) / h;
+      } else if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1])
         high[a][d] = -pressure_[a] / (0.5 * h);
     }
+  }
 }
 
 }  // namespace liqdem
