@@ -130,6 +130,10 @@ void Simulation::prepare() {
     sum_group_forces();
     forces_current_ = true;
   }
+  if (!energy_origin_set_) {
+    initial_energy_ = energy();
+    energy_origin_set_ = true;
+  }
 }
 
 void Simulation::rebuild_neighbours() {
@@ -372,16 +376,23 @@ void Simulation::finish_kick() {
 
 void Simulation::step() {
   if (!prepared_) prepare();
+  work_.begin_step(groups_, walls_);
   kick_drift();
+  work_.mark_half_step(groups_);
   // With nothing else adding forces, the contact pass closes the step too: one parallel region
   // for forces and kick instead of two.
   const bool contacts_only = models_.empty() && groups_.empty();
   add_contact_forces(dt_, contacts_only);
   if (!contacts_only) {
-    StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
-    for (auto& m : models_) m->add_forces(ctx);
+    if (!models_.empty()) {
+      work_.save_forces(particles_);
+      StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
+      for (auto& m : models_) m->add_forces(ctx);
+      work_.add_model_work(particles_, dt_);
+    }
     finish_kick();
   }
+  work_.end_step(groups_, walls_, dt_);
   ++steps_;
 }
 
