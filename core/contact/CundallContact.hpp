@@ -27,6 +27,25 @@ struct ContactForce {
   Vec3 lever;  // n x ft
 };
 
+// The part pairs and walls share: normal force fn = kn overlap - cn vn from the relative velocity
+// vrel along the unit normal nrm (vn > 0 separating), and the shear spring's force from the
+// tangential part of vrel (axis, inv_axis2: the spring's rotation axis and 1 / |axis|^2).
+// Returns false, forgetting the shear spring, when the dashpot would pull (no tension).
+inline bool spring_dashpot(const Vec3& vrel, const Vec3& nrm, double overlap, const Vec3& axis,
+                           double inv_axis2, double kn, double cn, const TangentialLaw& law,
+                           double shear_dt, Vec3& shear, double& fn, Vec3& ft) {
+  const double vn = vrel.dot(nrm);
+  fn = kn * overlap - cn * vn;
+  if (fn <= 0) {
+    shear.setZero();
+    return false;
+  }
+  const Vec3 vt = vrel - vn * nrm;
+  ft = shear_spring_force(shear, axis, inv_axis2, vt, shear_dt, law.shear_ratio * kn,
+                          law.sqrt_shear_ratio * cn, law.friction * fn);
+  return true;
+}
+
 // Cundall's linear spring-dashpot with Coulomb slip and no tension between spheres i and j:
 // Fn = kn overlap - cn vn >= 0, Ft = ks us + cs vt capped at mu Fn. d = x_j - x_i with
 // d2 = |d|^2 <= (ri + rj)^2. Returns false, forgetting the shear spring, when the dashpot would
@@ -41,16 +60,9 @@ inline bool pair_contact_force(const Vec3& d, double d2, const ContactSide& i, c
   const double overlap = i.radius + j.radius - dist;
   const Vec3 vrel = j.velocity - i.velocity -
                     (i.radius * i.angular_velocity + j.radius * j.angular_velocity).cross(nrm);
-  const double vn = vrel.dot(nrm);
-  const double fn = kn * overlap - cn * vn;
-  if (fn <= 0) {
-    shear.setZero();
-    return false;
-  }
-  const Vec3 vt = vrel - vn * nrm;
-  // On i, along the motion of j relative to i.
-  const Vec3 ft = shear_spring_force(shear, d, inv_d2, vt, shear_dt, law.shear_ratio * kn,
-                                     law.sqrt_shear_ratio * cn, law.friction * fn);
+  double fn;
+  Vec3 ft;  // on i, along the motion of j relative to i
+  if (!spring_dashpot(vrel, nrm, overlap, d, inv_d2, kn, cn, law, shear_dt, shear, fn, ft)) return false;
   out.force = ft - fn * nrm;
   out.lever = nrm.cross(ft);
   return true;
@@ -64,16 +76,11 @@ inline bool wall_contact_force(double overlap, const Vec3& nrm, const ContactSid
                                const TangentialLaw& law, double shear_dt, Vec3& shear,
                                ContactForce& out) {
   const Vec3 vrel = i.velocity - i.radius * i.angular_velocity.cross(nrm) - wall_velocity;
-  const double vn = vrel.dot(nrm);
-  const double fn = kn * overlap - cn * vn;
-  if (fn <= 0) {
-    shear.setZero();
-    return false;
-  }
-  const Vec3 vt = vrel - vn * nrm;
+  double fn;
+  Vec3 spring;
+  if (!spring_dashpot(vrel, nrm, overlap, nrm, 1.0, kn, cn, law, shear_dt, shear, fn, spring)) return false;
   // The spring holds the particle's displacement relative to the wall, so the force is reversed.
-  const Vec3 ft = -shear_spring_force(shear, nrm, 1.0, vt, shear_dt, law.shear_ratio * kn,
-                                      law.sqrt_shear_ratio * cn, law.friction * fn);
+  const Vec3 ft = -spring;
   out.force = fn * nrm + ft;
   out.lever = (-nrm).cross(ft);
   return true;

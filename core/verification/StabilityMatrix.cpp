@@ -49,34 +49,32 @@ json packing_case(const std::string& name, double duration) {
              {"records", {{"interval", 0.005}, {"series", {"kinetic_energy"}}}}}}}};
 }
 
-// Strain-controlled undrained torsion of the packed specimen: consolidation, then one cycle.
-json torsion_case(const std::string& name, double pressure, double frequency, double consolidation = 0.01) {
+// A case that continues the packed specimen (its start_from is set by the caller) with one stage.
+json packed_specimen_case(const std::string& name, json stage) {
   json scene = base_scene();
   scene["particles"] = {{"density", 2650}};
-  return {{"name", name},
-          {"scene", scene},
-          {"stages",
-           {{{"type", "torsion_shear"},
+  return {{"name", name}, {"scene", scene}, {"stages", json::array({std::move(stage)})}};
+}
+
+// Strain-controlled undrained torsion of the packed specimen: consolidation, then one cycle.
+json torsion_case(const std::string& name, double pressure, double frequency, double consolidation = 0.01) {
+  return packed_specimen_case(
+      name, {{"type", "torsion_shear"},
              {"name", "shear"},
              {"vertical_stress", pressure},
              {"confining_pressure", pressure},
              {"consolidation_time", consolidation},
              {"control", {{"mode", "strain"}, {"amplitude", 0.01}, {"frequency", frequency}, {"cycles", 1}}},
              {"drainage", "undrained"},
-             {"records", {{"interval", 0.005}, {"series", {"shear_stress", "pore_pressure_ratio"}}}}}}}};
+             {"records", {{"interval", 0.005}, {"series", {"shear_stress", "pore_pressure_ratio"}}}}});
 }
 
 // The packed specimen held under gravity in the scene's water, with the material of the cell.
 json hold_case(const std::string& name, double duration) {
-  json scene = base_scene();
-  scene["particles"] = {{"density", 2650}};
-  return {{"name", name},
-          {"scene", scene},
-          {"stages",
-           {{{"type", "hold"},
-             {"name", "hold"},
-             {"end", {{"time", duration}}},
-             {"records", {{"interval", 0.001}, {"series", {"kinetic_energy"}}}}}}}};
+  return packed_specimen_case(name, {{"type", "hold"},
+                                     {"name", "hold"},
+                                     {"end", {{"time", duration}}},
+                                     {"records", {{"interval", 0.001}, {"series", {"kinetic_energy"}}}}});
 }
 
 std::string number(double v) {
