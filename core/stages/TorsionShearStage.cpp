@@ -146,6 +146,7 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   // Consolidation drains through the top, as a laboratory specimen does before its valves close.
   // Then the specimen is sealed at the cap; the water above it stays drained.
   CapPressure* cap_pressure = nullptr;
+  std::vector<std::size_t> reservoir;  // the cells above the cap while it is sealed
   if (run.water) {
     run.water->grid().set_drained(DomainFace::ZHigh, true);
     auto model = std::make_unique<CapPressure>(run.water->grid(), cap, typed.plate);
@@ -176,7 +177,16 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     if (run.water) {
       // What is left of the consolidation's excess pressure is the back pressure the cycles start
       // from, as in a laboratory test: ru counts the rise above it.
-      run.water->grid().seal_faces(2, cap);
+      // Above the cap the water is the drainage line's, free to follow the plate: held at zero
+      // excess pressure. Left to Darcy flow through the plate's grains, the water the moving plate
+      // leaves behind would pull it on into the specimen, a negative stiffness beside the cap's.
+      PoreWaterGrid& grid = run.water->grid();
+      grid.seal_faces(2, cap);
+      for (std::size_t c = 0; c < grid.cells().cell_count(); ++c)
+        if (grid.cells().ijk(c)[2] >= cap) {
+          grid.set_prescribed_pressure(c, 0.0);
+          reservoir.push_back(c);
+        }
       cap_pressure->engage();
       u0 = specimen_pore_pressure(run.water->grid(), cap);
       sigma0 = load.vertical_stress - u0;
@@ -242,7 +252,10 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     return m.get() == cell_pressure || m.get() == cap_pressure;
   });
   sim.models_changed();
-  if (run.water) run.water->grid().clear_seals();
+  if (run.water) {
+    run.water->grid().clear_seals();
+    for (std::size_t c : reservoir) run.water->grid().clear_prescribed_pressure(c);
+  }
   const std::string key = stage.name + "/";
   run.diagnostics[key + "time_s"] = ran;
   run.diagnostics[key + "liquefied"] = std::int64_t{liquefied};
