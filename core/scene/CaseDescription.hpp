@@ -196,7 +196,9 @@ struct TorsionShearLoading {
   double confining_pressure = 0.0;  // Pa, Pc; Fc = Pc pi r^2 on types 3 and 4
   double plate_level = 0.85;        // plate: centres above plate_level x packed height
   double touch_tolerance = 0.1;     // touching a wall: gap <= touch_tolerance x radius
-  double consolidation_time = 0.0;  // s under the stresses before the cycles start
+  double consolidation_time = 0.0;  // s under the stresses before the cycles start, at most
+  // 1/s: the cycles start earlier, once the loads are up and the plate settles slower than this.
+  std::optional<double> consolidation_strain_rate;
   CyclicControl control;
   Drainage drainage = Drainage::Undrained;
   LiquefactionCriteria liquefaction;

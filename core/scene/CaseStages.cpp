@@ -165,6 +165,7 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
   t.touch_tolerance = r.number("touch_tolerance", non_negative(), Need::Optional, "").value_or(0.1);
   t.consolidation_time =
       r.number("consolidation_time", non_negative("s"), Need::Optional, "").value_or(0.0);
+  t.consolidation_strain_rate = r.number("consolidation_strain_rate", positive("1/s"), Need::Optional, "");
   if (const json* c = r.take("control", Need::Required, "the cyclic loading (an object)"))
     t.control = parse_control(*c, r.path_of("control"), ctx.errors);
   const auto drainage = r.enumeration<Drainage>("drainage", kDrainages, Need::Required,
@@ -188,6 +189,9 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
                                            "the sides and are replaced by Pc)");
     }
   }
+  if (t.consolidation_strain_rate && !(t.consolidation_time > 0))
+    r.error("consolidation_strain_rate",
+            "the settling criterion needs a consolidation_time > 0 s, the longest the consolidation may take");
   if (drainage == Drainage::Undrained && !confining)
     r.error("confining_pressure",
             "undrained shear replaces the y walls with the confining pressure Pc: give it in Pa");

@@ -36,7 +36,7 @@ const std::vector<CaseObjectKind>& case_object_kinds() {
        {"type", "name", "water", "end", "records", "friction", "expected_porosity"}},
       {"stage_torsion_shear",
        {"type", "name", "water", "records", "vertical_stress", "confining_pressure", "plate_level",
-        "touch_tolerance", "consolidation_time", "control", "drainage", "liquefaction"}},
+        "touch_tolerance", "consolidation_time", "consolidation_strain_rate", "control", "drainage", "liquefaction"}},
       {"stage_boiling", {"type", "name", "water", "end", "records", "source"}},
       {"stage_hold", {"type", "name", "water", "end", "records"}},
       {"stage_water", {"unit_weight", "bulk_modulus", "permeability", "drained_faces"}},

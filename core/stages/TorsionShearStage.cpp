@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "core/boundaries/ConfiningPressure.hpp"
@@ -120,14 +122,16 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   const double t_load = sim.time();
   const double ramp = 0.5 * load.consolidation_time;
   auto load_fraction = [=](double t) { return ramp > 0 ? std::min(1.0, (t - t_load) / ramp) : 1.0; };
-  const double t_cycles = sim.time() + load.consolidation_time;
+  // When the cycles start: at the end of the consolidation time, or earlier once settled. Shared
+  // with the plate's prescribed velocity, which may outlive the stage.
+  const auto t_cycles = std::make_shared<double>(sim.time() + load.consolidation_time);
   const double f = load.control.frequency;
   const bool strain_control = std::holds_alternative<StrainControl>(load.control.mode);
   plate.prescribed_velocity[1] = [](double) { return 0.0; };
   if (strain_control) {
     const double u_amp = std::get<StrainControl>(load.control.mode).amplitude * specimen_height;
     plate.prescribed_velocity[0] = [=](double t) {
-      return t < t_cycles ? 0.0 : u_amp * kTwoPi * f * std::cos(kTwoPi * f * (t - t_cycles));
+      return t < *t_cycles ? 0.0 : u_amp * kTwoPi * f * std::cos(kTwoPi * f * (t - *t_cycles));
     };
   }
   const std::size_t plate_group = sim.add_group(std::move(plate));
@@ -193,6 +197,7 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
       run.diagnostics[stage.name + "/pore_pressure_at_cycle_start_pa"] = u0;
     }
     run.diagnostics[stage.name + "/consolidation_settlement_m"] = -plate_dz;
+    run.diagnostics[stage.name + "/consolidation_time_s"] = sim.time() - t_load;
     // Still settling when the cycles start means the consolidation was too short: a loose
     // specimen then collapses away from a plate held at constant volume.
     run.diagnostics[stage.name + "/consolidation_end_strain_rate_per_s"] =
@@ -210,6 +215,20 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
       sigma_eff = soil_vertical_stress();
       ru = cycling ? 1.0 - sigma_eff / sigma0 : 0.0;
     }
+  };
+
+  // Settling: the plate's mean vertical strain rate over a window below the criterion, once the
+  // loads are up. A window, not the instant: the plate rings on the bed's contacts.
+  const double window = load.consolidation_time / 20;
+  std::optional<double> window_start, window_dz;
+  auto settled = [&](double t) {
+    if (!load.consolidation_strain_rate || t < t_load + ramp) return false;
+    if (window_start && t < *window_start + window) return false;
+    const bool slow = window_start && std::abs(plate_dz - *window_dz) / (window * specimen_height) <
+                                          *load.consolidation_strain_rate;
+    window_start = t;
+    window_dz = plate_dz;
+    return slow;
   };
 
   SeriesProbe probe = [&](Series s) -> std::optional<std::vector<double>> {
@@ -232,12 +251,15 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     const double fraction = load_fraction(sim.time());
     g.external_force.z() = -fraction * load.vertical_stress * area;
     if (cell_pressure) cell_pressure->set_pressure(fraction * load.confining_pressure);
-    if (!cycling && sim.time() >= t_cycles) start_cycles();
+    if (!cycling && settled(sim.time())) *t_cycles = sim.time();
+    if (!cycling && sim.time() >= *t_cycles) start_cycles();
     if (!strain_control && cycling)
-      sim.groups()[plate_group].external_force.x() = tau_amp * area * std::sin(kTwoPi * f * (sim.time() - t_cycles));
+      sim.groups()[plate_group].external_force.x() = tau_amp * area * std::sin(kTwoPi * f * (sim.time() - *t_cycles));
     measure();
     if (!cycling) return false;
-    const double cycles = (sim.time() - t_cycles) * f;
+    const double cycles = (sim.time() - *t_cycles) * f;
+    // Settled early, the cycles end before the stage's longest time.
+    if (cycles >= load.control.cycles) return true;
     da.add(static_cast<long>(std::floor(cycles)), displacement / specimen_height);
     max_ru = std::max(max_ru, ru);
     if (!liquefied && (ru >= load.liquefaction.pore_pressure_ratio ||

@@ -153,11 +153,9 @@ std::vector<StabilityCell> stability_cells(bool full) {
   }));
   cells.push_back(packing_cell("time step 1e-4 s requested (E 5e7 Pa)", t_pack,
                                [](json& c) { c["scene"]["time_step"] = {{"value", 1e-4}}; }));
-  // Torsion: the small matrix holds only the cells refused up front. The torsion stage on this
-  // packed bed blows up at every stress tried (an element under the plate pressed past the
-  // overlap limit, or a side element thrown out once the y walls give way; README's open issue),
-  // so the cells expected to run are in the full matrix, where they show as failed.
-  const std::vector<double> pressures = full ? std::vector<double>{1e4, 2e4, 1e5, 1e6} : std::vector<double>{1e6};
+  // Torsion: undrained on the packed bed, the y walls given way to the confining pressure and the
+  // specimen sealed under its cap. The small matrix keeps one cell that runs and one refused.
+  const std::vector<double> pressures = full ? std::vector<double>{1e4, 2e4, 1e5, 1e6} : std::vector<double>{2e4, 1e6};
   const std::vector<double> stiff = full ? std::vector<double>{1e6, 5e7, 7e10} : std::vector<double>{1e6, 5e7};
   for (double E : stiff)
     for (double Pc : pressures) {

@@ -1,8 +1,6 @@
 // The small stability matrix (core/verification/StabilityMatrix.hpp) through the real run path:
 // every cell stable or refused before its first step, never a third outcome; the refusals name
-// their limit. The full matrix runs under the ctest label `verification`. The torsion cells
-// expected to run are only in the full matrix: the torsion stage on this bed blows up (see
-// stability_cells), which that matrix reports.
+// their limit. The full matrix runs under the ctest label `verification`.
 #include <gtest/gtest.h>
 
 #include <cstdio>

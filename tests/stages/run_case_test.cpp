@@ -188,5 +188,44 @@ TEST(RunCase, StrainControlledTorsionImposesItsStrainHistory) {
   EXPECT_NEAR(sigma_before / before, 20000.0, 4000.0);
 }
 
+// The settling criterion ends the consolidation at the first window (consolidation_time / 20)
+// after the load ramp (its first half) over which the plate's strain rate stays below it; the
+// cycles then run in full. The 288-element bed packed here settles under 20 kPa within one
+// window at 1e-2 1/s, while no window of a vibrating plate gets below 1e-12 1/s, so that one
+// consolidates for the whole time.
+TEST(RunCase, ConsolidationEndsOnceThePlateSettles) {
+  nlohmann::json pack = test_case("torsion_constant_volume_small.json");
+  nlohmann::json shear = pack["stages"][1];
+  pack["stages"] = nlohmann::json::array({pack["stages"][0]});
+  pack["stages"][0]["end"] = {{"time", 0.12}};
+  RunOptions o;
+  o.result_file = scratch("settle_pack.h5");
+  run_case(pack, o);
+
+  shear["consolidation_time"] = 0.1;
+  shear["control"]["frequency"] = 40;
+  shear["control"]["cycles"] = 1;
+  shear["plate_level"] = 0.7;
+  nlohmann::json c = pack;
+  c["scene"]["particles"] = {{"density", 2650}};
+  c["start_from"] = {{"result", o.result_file.string()}};
+  auto consolidation = [&](double rate) {
+    c["stages"] = nlohmann::json::array({shear});
+    c["stages"][0]["consolidation_strain_rate"] = rate;
+    RunOptions s;
+    s.result_file = scratch("settle_shear.h5");
+    run_case(c, s);
+    const auto d = ResultReader(s.result_file).diagnostics();
+    EXPECT_NEAR(std::get<double>(d.at("shear/max_double_amplitude_strain")), 0.02, 1e-3) << rate;
+    const double consolidated = std::get<double>(d.at("shear/consolidation_time_s"));
+    EXPECT_NEAR(std::get<double>(d.at("shear/time_s")), consolidated + 1.0 / 40, 1e-4) << rate;
+    return consolidated;
+  };
+  const double settled = consolidation(1e-2);
+  EXPECT_GE(settled, 0.05 + 0.005 - 1e-6);
+  EXPECT_LT(settled, 0.1 - 0.005);
+  EXPECT_NEAR(consolidation(1e-12), 0.1, 1e-4);
+}
+
 }  // namespace
 }  // namespace liqdem
