@@ -18,6 +18,7 @@ void PoreWaterCoupling::add_forces(StepContext& ctx) {
   }
 
   grid_.face_pressure_gradients(low_, high_);
+  stagger_face_gradients();
   factor_.resize(grid_.cells().cell_count());
   for (std::size_t c = 0; c < factor_.size(); ++c)
     factor_[c] = seepage_force_factor(options_.form, grid_.porosity(c), grid_.skeleton_porosity_cap());
@@ -50,7 +51,7 @@ struct AxisPosition {
   double weight[2];
 };
 
-AxisPosition axis_position(const CellGrid& grid, int axis, double x) {
+inline AxisPosition axis_position(const CellGrid& grid, int axis, double x) {
   const int n = grid.n[axis];
   const double u = (x - grid.lo[axis]) * grid.inv_h;
   AxisPosition a;
@@ -82,22 +83,48 @@ AxisPosition axis_position(const CellGrid& grid, int axis, double x) {
 
 }  // namespace
 
+void PoreWaterCoupling::stagger_face_gradients() {
+  const CellGrid& grid = grid_.cells();
+  for (int d = 0; d < 3; ++d) {
+    int planes[3] = {grid.n[0], grid.n[1], grid.n[2]};
+    if (!grid.is_periodic(d)) ++planes[d];
+    stride_[d][0] = 1;
+    stride_[d][1] = static_cast<std::size_t>(planes[0]);
+    stride_[d][2] = static_cast<std::size_t>(planes[0]) * planes[1];
+    std::vector<double>& f = face_gradient_[d];
+    f.resize(stride_[d][2] * planes[2]);
+    for (int k = 0; k < planes[2]; ++k)
+      for (int j = 0; j < planes[1]; ++j)
+        for (int i = 0; i < planes[0]; ++i) {
+          int ijk[3] = {i, j, k};
+          const bool high = ijk[d] == grid.n[d];  // the grid's high boundary plane: the last cell's high face
+          if (high) --ijk[d];
+          const std::size_t c = grid.index(ijk[0], ijk[1], ijk[2]);
+          f[i + stride_[d][1] * j + stride_[d][2] * k] = high ? high_[c][d] : low_[c][d];
+        }
+  }
+}
+
 Vec3 PoreWaterCoupling::gradient_at(const Vec3& x) const {
   const CellGrid& grid = grid_.cells();
   const AxisPosition pos[3] = {axis_position(grid, 0, x.x()), axis_position(grid, 1, x.y()), axis_position(grid, 2, x.z())};
-  Vec3 g = Vec3::Zero();
+  Vec3 g;
   for (int d = 0; d < 3; ++d) {
-    const int e1 = (d + 1) % 3, e2 = (d + 2) % 3;
+    const int e1 = d == 2 ? 0 : d + 1, e2 = d == 0 ? 2 : d - 1;
+    const std::size_t* stride = stride_[d];
+    const double* f = face_gradient_[d].data();
     const double w = pos[d].across;
+    // The cell's high face is the next plane (on a periodic axis the last one wraps to plane 0).
+    const int next = grid.is_periodic(d) && pos[d].cell == grid.n[d] - 1 ? 0 : pos[d].cell + 1;
+    const std::size_t low_plane = pos[d].cell * stride[d], high_plane = next * stride[d];
+    double sum = 0.0;
     for (int p = 0; p < 2; ++p)
       for (int q = 0; q < 2; ++q) {
-        int ijk[3];
-        ijk[d] = pos[d].cell;
-        ijk[e1] = pos[e1].centre[p];
-        ijk[e2] = pos[e2].centre[q];
-        const std::size_t c = grid.index(ijk[0], ijk[1], ijk[2]);
-        g[d] += pos[e1].weight[p] * pos[e2].weight[q] * ((1.0 - w) * low_[c][d] + w * high_[c][d]);
+        const int c1 = pos[e1].centre[p], c2 = pos[e2].centre[q];
+        const std::size_t across = c1 * stride[e1] + c2 * stride[e2];
+        sum += pos[e1].weight[p] * pos[e2].weight[q] * ((1.0 - w) * f[low_plane + across] + w * f[high_plane + across]);
       }
+    g[d] = sum;
   }
   return g;
 }

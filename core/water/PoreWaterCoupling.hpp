@@ -47,8 +47,13 @@ class PoreWaterCoupling : public StepModel {
   // cell holding x, bilinear across d between cell centres. Continuous, exact for a linear P,
   // and, unlike a cell-centred central difference, not blind to odd-even pressure modes.
   Vec3 gradient_at(const Vec3& x) const;
+  // The face gradients of component d on its own staggered grid: face planes along d (n_d + 1,
+  // or n_d on a periodic axis) by cells across, x fastest, so one lookup serves both faces.
+  void stagger_face_gradients();
 
   std::vector<Vec3> low_, high_;  // scratch: face pressure gradients per cell
+  std::vector<double> face_gradient_[3];
+  std::size_t stride_[3][3] = {};  // stride_[d][a]: step along axis a in face_gradient_[d]
   std::vector<double> factor_;    // scratch: seepage factor per cell
 };
 

@@ -54,7 +54,7 @@ PoreWaterGrid::PoreWaterGrid(const Domain& domain, double cell_size, const Water
   params_.validate();
   const std::size_t n = grid_.cell_count();
   pressure_.assign(n, 0.0);
-  solid_.assign(n, 0.0);
+  geometry_.cell_solid.assign(n, 0.0);
   pore_.assign(n, grid_.cell_volume());
   inflow_.assign(n, 0.0);
   prescribed_.assign(n, 0);
@@ -142,7 +142,8 @@ void PoreWaterGrid::set_pressure(std::size_t cell, double pressure) {
 }
 
 double PoreWaterGrid::void_ratio(std::size_t cell) const {
-  return solid_[cell] > 0.0 ? pore_[cell] / solid_[cell] : std::numeric_limits<double>::infinity();
+  const double solid = geometry_.cell_solid[cell];
+  return solid > 0.0 ? pore_[cell] / solid : std::numeric_limits<double>::infinity();
 }
 
 double PoreWaterGrid::conductance() const { return params_.permeability * grid_.h / params_.unit_weight; }
@@ -185,14 +186,15 @@ void PoreWaterGrid::rebuild_topology() {
   solver_.reset();
 }
 
-void PoreWaterGrid::compute_pore_volume(const ParticleArrays& particles) {
-  accumulate_solid_volume(grid_, particles, solid_, shares_, threads_);
+void PoreWaterGrid::compute_pore_volume() {
+  const std::vector<double>& solid = geometry_.cell_solid;
   const double cell = grid_.cell_volume();
+  pore_.resize(grid_.cell_count());
   for (std::size_t a = 0; a < grid_.cell_count(); ++a) {
-    pore_[a] = cell - solid_[a];
+    pore_[a] = cell - solid[a];
     if (!(pore_[a] > 0.0)) {
       std::ostringstream msg;
-      msg << "water: " << cell_name(grid_, a) << " has no pore volume left (solid " << solid_[a] << " m^3 in a cell of "
+      msg << "water: " << cell_name(grid_, a) << " has no pore volume left (solid " << solid[a] << " m^3 in a cell of "
           << cell << " m^3); particles overlap too much for eq. (1)";
       throw std::runtime_error(msg.str());
     }
@@ -200,7 +202,8 @@ void PoreWaterGrid::compute_pore_volume(const ParticleArrays& particles) {
 }
 
 void PoreWaterGrid::reset_pore_volume(const ParticleArrays& particles) {
-  compute_pore_volume(particles);
+  sweep_water_geometry(grid_, particles, 0.0, false, geometry_, threads_);
+  compute_pore_volume();
   have_pore_volume_ = true;
 }
 
@@ -217,20 +220,21 @@ void PoreWaterGrid::restore_pore_volume(const std::vector<double>& pore) {
       throw std::invalid_argument(msg.str());
     }
   pore_ = pore;
-  for (std::size_t a = 0; a < pore.size(); ++a) solid_[a] = cell - pore_[a];
+  for (std::size_t a = 0; a < pore.size(); ++a) geometry_.cell_solid[a] = cell - pore_[a];
   have_pore_volume_ = true;
 }
 
 void PoreWaterGrid::advance(const ParticleArrays& particles, double dt) {
   if (!have_pore_volume_) throw std::logic_error("PoreWaterGrid::advance called before reset_pore_volume");
   require(std::isfinite(dt) && dt > 0.0, "time step", dt, "a finite value > 0 s");
-  const std::vector<double> old_pore = pore_;
-  compute_pore_volume(particles);
-  compute_carried_water(particles, dt);
+  old_pore_.swap(pore_);
+  sweep_water_geometry(grid_, particles, dt, transport_ == WaterTransport::WithSkeleton, geometry_, threads_);
+  compute_pore_volume();
+  compute_carried_water(dt);
   if (update_ == WaterUpdate::Explicit)
-    explicit_step(old_pore, dt);
+    explicit_step(old_pore_, dt);
   else
-    implicit_step(old_pore, dt);
+    implicit_step(old_pore_, dt);
 }
 
 // Water carried with the grains: across each face, its pore area times the grains' mean
@@ -238,11 +242,11 @@ void PoreWaterGrid::advance(const ParticleArrays& particles, double dt) {
 // times velocities). The ratio is capped at n / (1 - n) of the skeleton porosity cap, so a lone
 // grain crossing a face does not drag a face's worth of water. Face-based: water moves between
 // cells and none is created; at a drained face it comes from or goes to the reservoir beyond.
-void PoreWaterGrid::compute_carried_water(const ParticleArrays& particles, double dt) {
+void PoreWaterGrid::compute_carried_water(double dt) {
   const std::size_t n = grid_.cell_count();
   carried_.assign(n, 0.0);
   if (transport_ == WaterTransport::FixedCells) return;
-  accumulate_solid_face_flux(grid_, particles, dt, face_flux_, threads_);
+  const SolidFaceFlux& flux = geometry_.flux;
   const double face = grid_.h * grid_.h;
   const double max_ratio = porosity_cap_ / (1.0 - porosity_cap_);
   auto carried = [&](double solid_area, double solid_flux) {
@@ -250,15 +254,15 @@ void PoreWaterGrid::compute_carried_water(const ParticleArrays& particles, doubl
     return std::min((face - solid_area) / solid_area, max_ratio) * solid_flux * dt;
   };
   for (const Face& f : carrying_faces_) {
-    const double w = carried(face_flux_.low_area[f.b][f.axis], face_flux_.low_flux[f.b][f.axis]);  // from a to b
+    const double w = carried(flux.low_area[f.b][f.axis], flux.low_flux[f.b][f.axis]);  // from a to b
     carried_[f.a] -= w;
     carried_[f.b] += w;
     if (prescribed_[f.a] != prescribed_[f.b]) balance_.injected += prescribed_[f.a] ? w : -w;
   }
   for (const DrainedFace& f : drained_faces_) {
-    const double outward = f.side > 0 ? carried(face_flux_.high_boundary_area[f.cell][f.axis],
-                                                face_flux_.high_boundary_flux[f.cell][f.axis])
-                                      : -carried(face_flux_.low_area[f.cell][f.axis], face_flux_.low_flux[f.cell][f.axis]);
+    const double outward = f.side > 0 ? carried(flux.high_boundary_area[f.cell][f.axis],
+                                                flux.high_boundary_flux[f.cell][f.axis])
+                                      : -carried(flux.low_area[f.cell][f.axis], flux.low_flux[f.cell][f.axis]);
     carried_[f.cell] -= outward;
     if (!prescribed_[f.cell]) balance_.drained += outward;
   }

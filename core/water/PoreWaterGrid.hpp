@@ -10,8 +10,7 @@
 #include "core/geometry/Domain.hpp"
 #include "core/geometry/ParticleArrays.hpp"
 #include "core/water/CellGrid.hpp"
-#include "core/water/SolidFaceFlux.hpp"
-#include "core/water/SolidVolumeInCell.hpp"
+#include "core/water/WaterGeometrySweep.hpp"
 
 namespace liqdem {
 
@@ -124,7 +123,7 @@ class PoreWaterGrid {
   // Per cell (flat index, see CellGrid).
   double pressure(std::size_t cell) const { return pressure_[cell]; }
   const std::vector<double>& pressures() const { return pressure_; }
-  double solid_volume(std::size_t cell) const { return solid_[cell]; }
+  double solid_volume(std::size_t cell) const { return geometry_.cell_solid[cell]; }
   double pore_volume(std::size_t cell) const { return pore_[cell]; }
   const std::vector<double>& pore_volumes() const { return pore_; }
   double porosity(std::size_t cell) const { return pore_[cell] / grid_.cell_volume(); }
@@ -134,7 +133,7 @@ class PoreWaterGrid {
   // (P_high - P_low) / h; drained face P over h/2; impermeable face 0.
   void face_pressure_gradients(std::vector<Vec3>& low, std::vector<Vec3>& high) const;
   // Each particle's volume in each cell, from the last reset_pore_volume/advance.
-  const ParticleCellShares& particle_shares() const { return shares_; }
+  const ParticleCellShares& particle_shares() const { return geometry_.shares; }
 
   const WaterVolumeBalance& balance() const { return balance_; }
   void reset_balance() { balance_ = {}; }
@@ -151,8 +150,8 @@ class PoreWaterGrid {
   struct ImplicitSolver;
 
   void rebuild_topology();
-  void compute_pore_volume(const ParticleArrays& particles);
-  void compute_carried_water(const ParticleArrays& particles, double dt);
+  void compute_pore_volume();  // from geometry_
+  void compute_carried_water(double dt);
   void explicit_step(const std::vector<double>& old_pore, double dt);
   void implicit_step(const std::vector<double>& old_pore, double dt);
   double conductance() const;
@@ -172,10 +171,10 @@ class PoreWaterGrid {
   std::vector<char> sealed_[3];  // per axis, per face plane 0..n: 1 if sealed
   bool have_pore_volume_ = false;
 
-  std::vector<double> pressure_, solid_, pore_, inflow_;
+  std::vector<double> pressure_, pore_, inflow_;
+  std::vector<double> old_pore_;  // PV(t-1) during advance()
   std::vector<double> carried_;  // water carried into each cell by the skeleton this step
-  SolidFaceFlux face_flux_;
-  ParticleCellShares shares_;
+  WaterGeometry geometry_;  // solid volumes, shares and face sections of the last sweep
   std::vector<char> prescribed_;
   std::vector<Face> faces_;                // face-adjacent pairs that conduct, each physical face once
   std::vector<Face> carrying_faces_;       // all face-adjacent pairs, sealed ones too: carried water

@@ -1,5 +1,6 @@
 #pragma once
 // Template part of SolidFaceFlux.hpp.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -33,8 +34,18 @@ void for_each_face_section(const CellGrid& grid, const Vec3& centre, double r, S
       int hi1 = detail::floor_to_int((centre[e1] + rho - grid.lo[e1]) * grid.inv_h);
       int lo2 = detail::floor_to_int((centre[e2] - rho - grid.lo[e2]) * grid.inv_h);
       int hi2 = detail::floor_to_int((centre[e2] + rho - grid.lo[e2]) * grid.inv_h);
-      // Most discs lie inside one square: their whole area, no quadrant terms.
+      // Most discs lie inside one square: their whole area, no quadrant terms. Most others are
+      // cut by one line: the segment beyond it, rho^2 acos(s / rho) - s sqrt(rho^2 - s^2), s = |t|.
       const bool one_square = lo1 == hi1 && lo2 == hi2;
+      const bool one_line = (hi1 - lo1) + (hi2 - lo2) == 1;
+      const int line_axis = hi1 > lo1 ? e1 : e2, line = hi1 > lo1 ? hi1 : hi2;
+      double above_line = 0.0;  // the disc's area on the high side of that line
+      if (one_line) {
+        const double s = grid.lo[line_axis] + line * grid.h - centre[line_axis];
+        const double a = std::abs(s), q = std::sqrt(std::max(0.0, rho2 - a * a));
+        const double beyond = rho2 * std::atan2(q, a) - a * q;
+        above_line = s >= 0.0 ? beyond : std::numbers::pi * rho2 - beyond;
+      }
       wrap_or_clamp(e1, lo1, hi1);
       wrap_or_clamp(e2, lo2, hi2);
       const bool high_boundary = !grid.is_periodic(d) && m == grid.n[d];
@@ -43,7 +54,10 @@ void for_each_face_section(const CellGrid& grid, const Vec3& centre, double r, S
       for (int j = lo2; j <= hi2; ++j)
         for (int i = lo1; i <= hi1; ++i) {
           double area = std::numbers::pi * rho2;
-          if (!one_square) {
+          if (one_line) {
+            const bool high_side = (line_axis == e1 ? i : j) == line;
+            area = high_side ? above_line : area - above_line;
+          } else if (!one_square) {
             const double a0 = grid.lo[e1] + i * grid.h - centre[e1], a1 = a0 + grid.h;
             const double b0 = grid.lo[e2] + j * grid.h - centre[e2], b1 = b0 + grid.h;
             area = disc_quadrant_area(rho, a0, b0) - disc_quadrant_area(rho, a1, b0) - disc_quadrant_area(rho, a0, b1) +

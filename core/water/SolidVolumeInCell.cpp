@@ -1,43 +1,37 @@
 #include "core/water/SolidVolumeInCell.hpp"
 
-#include <algorithm>
+#include <utility>
 
-#include <omp.h>
+#include "core/water/WaterGeometrySweep.hpp"
 
 namespace liqdem {
-namespace {
-
-constexpr double pi = std::numbers::pi;
-
-// Antiderivative in z of J(a; z) = rho^2/2 asin(a/rho) + a/2 sqrt(rho^2 - a^2), rho^2 = r^2 - z^2:
-// the part of the disc of radius rho in the half-plane x >= 0 cut off beyond the chord x = a,
-// less a half-strip. q = sqrt(r^2 - a^2 - z^2) is passed in because at the top of a corner it is
-// known exactly. Valid for 0 <= a, 0 <= z, a^2 + z^2 <= r^2.
-double chord_term(double r, double a, double z, double q) {
-  if (a == 0.0) return 0.0;
-  if (q == 0.0)  // on the sphere: every angle below is a right angle
-    return 0.5 * pi * (0.5 * (r * r * z - z * z * z / 3.0) + a * (3.0 * r * r - a * a) / 6.0 - r * r * r / 3.0);
-  return 0.5 * (r * r * z - z * z * z / 3.0) * std::atan2(a, q) + a * (3.0 * r * r - a * a) / 6.0 * std::atan2(z, q) +
-         a * z * q / 3.0 - r * r * r / 3.0 * std::atan2(a * z, r * q);
-}
-
-double chord_q(double r, double a, double z) { return std::sqrt(std::max(0.0, r * r - a * a - z * z)); }
-
-}  // namespace
-
 namespace detail {
 
 // Integral over z in [c, top] of the area of {x >= a, y >= b} in the disc of radius
-// sqrt(r^2 - z^2), top = sqrt(r^2 - a^2 - b^2); the area is
-// pi/4 rho^2 - J(a; z) - J(b; z) + a b.
+// rho = sqrt(r^2 - z^2), top = sqrt(r^2 - a^2 - b^2); the area is
+// pi/4 rho^2 - J(a; z) - J(b; z) + a b with J(a; z) = rho^2/2 asin(a/rho) + a/2 sqrt(rho^2 - a^2).
+// The antiderivative of J is K(a; z, q) = (r^2 z - z^3/3)/2 atan2(a, q) + a (3 r^2 - a^2)/6 atan2(z, q)
+// + a z q/3 - r^3/3 atan2(a z, r q), q = sqrt(r^2 - a^2 - z^2). Its twelve arctangents at the two
+// ends combine by the addition theorem (angles of complex products) into four: at z = top,
+// atan2(a, b) + atan2(b, a) = pi/2 and atan2(a top, r b) + atan2(b top, r a) = atan2(r top, a b);
+// the rest pair up as differences. Every combined angle lies in (-pi/2, pi/2], where atan2 of the
+// product is the sum, because q_a = q(a, c) > b and q_b > a whenever the corner is not empty.
 double sphere_corner_volume(double r, double a, double b, double c) {
-  const double top2 = r * r - a * a - b * b;
+  const double r2 = r * r, top2 = r2 - a * a - b * b;
   if (top2 <= c * c) return 0.0;
   const double top = std::sqrt(top2);
-  const double cubic = 0.25 * pi * ((r * r * top - top * top2 / 3.0) - (r * r * c - c * c * c / 3.0));
-  const double at_top = chord_term(r, a, top, b) + chord_term(r, b, top, a);
-  const double at_c = chord_term(r, a, c, chord_q(r, a, c)) + chord_term(r, b, c, chord_q(r, b, c));
-  return cubic - (at_top - at_c) + a * b * (top - c);
+  const double qa = std::sqrt(r2 - a * a - c * c), qb = std::sqrt(r2 - b * b - c * c);
+  // atan2(top, b) - atan2(c, q_a), and the same with a and b swapped.
+  const double za = std::atan2(top * qa - b * c, b * qa + top * c);
+  const double zb = std::atan2(top * qb - a * c, a * qb + top * c);
+  // atan2(r top, a b) - atan2(a c, r q_a) - atan2(b c, r q_b).
+  const double x = r2 * qa * qb - a * b * c * c, y = r * c * (a * qb + b * qa);
+  const double corner = std::atan2(r * top * x - a * b * y, a * b * x + r * top * y);
+  double v = r2 * r / 3.0 * corner - a * (3.0 * r2 - a * a) / 6.0 * za - b * (3.0 * r2 - b * b) / 6.0 * zb +
+             a * b * (top / 3.0 - c) + c * (a * qa + b * qb) / 3.0;
+  if (c > 0.0)  // (r^2 c - c^3/3)/2 (atan2(a, q_a) + atan2(b, q_b) - pi/2)
+    v += 0.5 * (r2 * c - c * c * c / 3.0) * std::atan2(a * b - qa * qb, a * qb + b * qa);
+  return v;
 }
 
 }  // namespace detail
@@ -75,41 +69,12 @@ double sphere_box_volume(const Vec3& centre, double r, const Vec3& lo, const Vec
 
 void accumulate_solid_volume(const CellGrid& grid, const ParticleArrays& particles, std::vector<double>& cell_solid,
                              ParticleCellShares& shares, int threads) {
-  const std::size_t n = particles.size();
-  cell_solid.assign(grid.cell_count(), 0.0);
-  shares.offset.assign(n + 1, 0);
-  // Each thread lists the shares of a contiguous range of particles; the lists are joined in
-  // order. Thread-local so that their storage is kept from step to step.
-  struct Part {
-    std::vector<std::size_t> cell;
-    std::vector<double> volume;
-  };
-  std::vector<const Part*> parts(static_cast<std::size_t>(std::max(threads, 1)), nullptr);
-#pragma omp parallel num_threads(std::max(threads, 1))
-  {
-    static thread_local Part part;
-    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
-    part.cell.clear();
-    part.volume.clear();
-    for (std::size_t p = n * t / T; p < n * (t + 1) / T; ++p) {
-      const std::size_t before = part.cell.size();
-      for_each_cell_share(grid, particles.position[p], particles.radius[p], [&](std::size_t cell, double v) {
-        part.cell.push_back(cell);
-        part.volume.push_back(v);
-      });
-      shares.offset[p + 1] = part.cell.size() - before;
-    }
-    parts[t] = &part;
-  }
-  for (std::size_t p = 0; p < n; ++p) shares.offset[p + 1] += shares.offset[p];
-  shares.cell.clear();
-  shares.volume.clear();
-  for (const Part* part : parts)
-    if (part) {
-      shares.cell.insert(shares.cell.end(), part->cell.begin(), part->cell.end());
-      shares.volume.insert(shares.volume.end(), part->volume.begin(), part->volume.end());
-    }
-  for (std::size_t e = 0; e < shares.cell.size(); ++e) cell_solid[shares.cell[e]] += shares.volume[e];
+  WaterGeometry geometry;
+  geometry.cell_solid.swap(cell_solid);
+  std::swap(geometry.shares, shares);
+  sweep_water_geometry(grid, particles, 0.0, false, geometry, threads);
+  cell_solid.swap(geometry.cell_solid);
+  std::swap(shares, geometry.shares);
 }
 
 }  // namespace liqdem
