@@ -4,13 +4,15 @@
 // over the bed, for the explicit and the implicit water update. Prints particle-steps per second
 // and the coupled / dry cost ratios (goal: at most 1.3). All three run at the same step, the
 // coupled run's default (half its stable limit, which includes the water's added stiffness).
-// Runs are interleaved and repeated; the best of each is kept (the machine is shared).
+// Runs are interleaved and repeated; the best of each is kept (the machine is shared), by wall time
+// and by CPU time (which others' load hardly moves).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -80,12 +82,20 @@ Simulation make_run(const Bed& bed, const WaterSetup& w, Run run, int threads, d
   return sim;
 }
 
-double particle_steps_per_second(Simulation& sim, long long warm, long long steps) {
+struct Rate {
+  double wall;  // particle-steps per second
+  double cpu;   // per second of CPU time summed over threads: the figure load on a shared machine hardly moves
+};
+
+Rate particle_steps_per_second(Simulation& sim, long long warm, long long steps) {
   sim.run(warm);  // lists built, history warmed, water started, caches hot
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   sim.run(steps);
+  const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return static_cast<double>(sim.particles().size()) * steps / s;
+  const double particle_steps = static_cast<double>(sim.particles().size()) * steps;
+  return {particle_steps / s, particle_steps / cpu};
 }
 
 }  // namespace
@@ -129,15 +139,19 @@ int main(int argc, char** argv) {
               kTimeStep, substeps);
 
   const char* names[3] = {"dry", "coupled-explicit", "coupled-implicit"};
-  double best[3] = {0, 0, 0};
+  Rate best[3] = {};
   for (int r = 0; r < repeats; ++r)
     for (int run = 0; run < 3; ++run) {
       Simulation sim = make_run(bed, w, static_cast<Run>(run), threads, dt);
-      const double psps = particle_steps_per_second(sim, warm, steps);
-      best[run] = std::max(best[run], psps);
-      std::printf("  repeat %d %-17s %12.4e particle-steps/s\n", r + 1, names[run], psps);
+      const Rate rate = particle_steps_per_second(sim, warm, steps);
+      best[run].wall = std::max(best[run].wall, rate.wall);
+      best[run].cpu = std::max(best[run].cpu, rate.cpu);
+      std::printf("  repeat %d %-17s %12.4e particle-steps/s, %12.4e per CPU second\n", r + 1, names[run], rate.wall,
+                  rate.cpu);
     }
-  std::printf("\n%-17s %14s %14s\n", "run", "psps (best)", "cost / dry");
-  for (int run = 0; run < 3; ++run) std::printf("%-17s %14.4e %14.3f\n", names[run], best[run], best[0] / best[run]);
+  std::printf("\n%-17s %14s %14s %14s %14s\n", "run", "psps (best)", "cost / dry", "cpu-psps", "cpu cost / dry");
+  for (int run = 0; run < 3; ++run)
+    std::printf("%-17s %14.4e %14.3f %14.4e %14.3f\n", names[run], best[run].wall, best[0].wall / best[run].wall,
+                best[run].cpu, best[0].cpu / best[run].cpu);
   return 0;
 }

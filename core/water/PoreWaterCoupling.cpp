@@ -117,11 +117,12 @@ Vec3 PoreWaterCoupling::gradient_at(const Vec3& x) const {
     // The cell's high face is the next plane (on a periodic axis the last one wraps to plane 0).
     const int next = grid.is_periodic(d) && pos[d].cell == grid.n[d] - 1 ? 0 : pos[d].cell + 1;
     const std::size_t low_plane = pos[d].cell * stride[d], high_plane = next * stride[d];
+    const std::size_t along1[2] = {pos[e1].centre[0] * stride[e1], pos[e1].centre[1] * stride[e1]};
+    const std::size_t along2[2] = {pos[e2].centre[0] * stride[e2], pos[e2].centre[1] * stride[e2]};
     double sum = 0.0;
     for (int p = 0; p < 2; ++p)
       for (int q = 0; q < 2; ++q) {
-        const int c1 = pos[e1].centre[p], c2 = pos[e2].centre[q];
-        const std::size_t across = c1 * stride[e1] + c2 * stride[e2];
+        const std::size_t across = along1[p] + along2[q];
         sum += pos[e1].weight[p] * pos[e2].weight[q] * ((1.0 - w) * f[low_plane + across] + w * f[high_plane + across]);
       }
     g[d] = sum;

@@ -102,6 +102,23 @@ inline int wrap_index(int i, int n) {
   return m < 0 ? m + n : m;
 }
 
+// True if the sphere lies inside one cell of the grid with at least margin[d] to spare from its
+// faces along each axis d; cell is then that cell's flat index. Most spheres do.
+inline bool lies_inside_one_cell(const CellGrid& grid, const Vec3& centre, double r, const Vec3& margin,
+                                 std::size_t& cell) {
+  int home[3];
+  for (int d = 0; d < 3; ++d) {
+    const double u = centre[d] - grid.lo[d];
+    home[d] = floor_to_int(u * grid.inv_h);
+    const double x = u - home[d] * grid.h;
+    if (!(x >= r + margin[d] && x <= grid.h - r - margin[d] &&
+          (grid.is_periodic(d) || (home[d] >= 0 && home[d] < grid.n[d]))))
+      return false;
+  }
+  cell = grid.index(wrap_index(home[0], grid.n[0]), home[1], home[2]);
+  return true;
+}
+
 // The half-space {x >= t} of one axis as a combination of the sphere's mirror-symmetric pieces:
 // "free" (no cut, leaf 0) and "beyond |t|" (leaf m + 1 for plane m):
 // t >= 0: beyond; t < 0: free - beyond; t = -inf: free; t = +inf: empty.
@@ -124,17 +141,9 @@ void for_each_cell_share(const CellGrid& grid, const Vec3& centre, double r, Sha
   const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const auto cell = [&](int i, int j, int k) { return grid.index(detail::wrap_index(i, grid.n[0]), j, k); };
 
-  // Most spheres lie inside one cell.
-  int home[3];
-  bool inside = true;
-  for (int d = 0; d < 3; ++d) {
-    const double u = centre[d] - grid.lo[d];
-    home[d] = detail::floor_to_int(u * grid.inv_h);
-    const double x = u - home[d] * grid.h;
-    inside = inside && x >= r && x <= grid.h - r && (grid.is_periodic(d) || (home[d] >= 0 && home[d] < grid.n[d]));
-  }
-  if (inside) {
-    share(cell(home[0], home[1], home[2]), volume);
+  std::size_t home;
+  if (detail::lies_inside_one_cell(grid, centre, r, Vec3::Zero(), home)) {
+    share(home, volume);
     return;
   }
 
