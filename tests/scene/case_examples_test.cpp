@@ -69,11 +69,12 @@ TEST(CaseExamples, TorsionLooseCarriesItsValues) {
 
   const StageSpec& shear = c.stages[1];
   const auto& t = std::get<TorsionShearLoading>(shear.loading);
-  EXPECT_DOUBLE_EQ(t.vertical_stress, 30e3);
+  EXPECT_DOUBLE_EQ(t.vertical_stress, 15e3);
   EXPECT_EQ(t.drainage, Drainage::Undrained);
   EXPECT_DOUBLE_EQ(std::get<StrainControl>(t.control.mode).amplitude, 0.01);
-  // The torsion stage lasts consolidation + cycles / frequency.
-  EXPECT_DOUBLE_EQ(shear.end.time, 0.05 + 6 / 10.0);
+  // The torsion stage lasts consolidation + cycles / frequency at most; it may settle earlier.
+  EXPECT_EQ(t.consolidation_strain_rate, 0.01);
+  EXPECT_DOUBLE_EQ(shear.end.time, 0.2 + 6 / 10.0);
   EXPECT_EQ(shear.records.series.size(), 6u);
   EXPECT_EQ(shear.records.cells.size(), 2u);
   EXPECT_TRUE(stage_water(c, shear)->drained_faces.empty());
@@ -171,7 +172,7 @@ TEST(CaseDefaults, WaterTorsionAndSettlingDefaults) {
   j["stages"][0].erase("water");
   j["stages"][0]["end"]["settling"] = nlohmann::json::object();
   auto& shear = j["stages"][1];
-  for (const char* k : {"plate_level", "touch_tolerance", "consolidation_time", "liquefaction"})
+  for (const char* k : {"plate_level", "touch_tolerance", "consolidation_time", "consolidation_strain_rate", "liquefaction"})
     shear.erase(k);
   const CaseDescription c = parse_case(j);
   const WaterSpec& w = *c.scene.water;
@@ -189,6 +190,7 @@ TEST(CaseDefaults, WaterTorsionAndSettlingDefaults) {
   EXPECT_EQ(t.plate_level, 0.85);
   EXPECT_EQ(t.touch_tolerance, 0.1);
   EXPECT_EQ(t.consolidation_time, 0.0);
+  EXPECT_FALSE(t.consolidation_strain_rate);
   EXPECT_EQ(t.liquefaction.pore_pressure_ratio, 0.95);
   EXPECT_EQ(t.liquefaction.double_amplitude_strain, 0.05);
   EXPECT_FALSE(t.liquefaction.stop);
