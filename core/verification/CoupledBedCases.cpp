@@ -7,6 +7,7 @@
 
 #include "core/integration/Simulation.hpp"
 #include "core/verification/WaterCases.hpp"
+#include "core/water/CriticalGradient.hpp"
 #include "core/water/SkemptonB.hpp"
 
 namespace liqdem::verification {
@@ -238,7 +239,7 @@ Heave upward_seepage_heave(SeepageForceForm form) {
   const double z_top = kWallZ + kBedLayers * kD;  // top of the top layer
   const double L = z_top - kWallZ;
   const double n = 1 - 25 * kBedLayers * (pi / 6 * kD * kD * kD) / (kArea * L);
-  const double i_c = (Gs - 1) * (1 - n);
+  const double i_c = critical_hydraulic_gradient(Gs, n);
   auto sim = column(cubic_bed(kBedLayers), g, kDamping);
   sim->run(kSettle);  // settle under gravity before the water comes in
   Domain d;
