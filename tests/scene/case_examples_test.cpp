@@ -84,7 +84,7 @@ TEST(CaseExamples, BoilingMapsThePaperCells) {
   const auto& b = std::get<BoilingLoading>(c.stages[1].loading);
   // Paper cell (4, 4, 2), 1-based (j, k, l) -> ours [j-1, k-1, l-1].
   EXPECT_EQ(b.source.cell, (CellIndex{3, 3, 1}));
-  EXPECT_DOUBLE_EQ(std::get<InflowRate>(b.source.drive).value, 2e-7);
+  EXPECT_DOUBLE_EQ(std::get<InflowRate>(b.source.drive).value, 8e-7);
   const auto& snaps = c.stages[1].records.snapshots;
   ASSERT_TRUE(snaps);
   // The paper's (j, 4, l), j, l = 2..5: sixteen cells in the slice iy = 3.
@@ -205,7 +205,7 @@ TEST(CaseDefaults, SceneSourceRunsForEver) {
   EXPECT_DOUBLE_EQ(std::get<PrescribedPressure>(s.drive).value, 100.0);
   // A boiling source without end_time ends with its stage.
   j["stages"][1]["source"].erase("end_time");
-  EXPECT_DOUBLE_EQ(std::get<BoilingLoading>(parse_case(j).stages[1].loading).source.end_time, 0.6);
+  EXPECT_DOUBLE_EQ(std::get<BoilingLoading>(parse_case(j).stages[1].loading).source.end_time, 0.2);
 }
 
 }  // namespace
