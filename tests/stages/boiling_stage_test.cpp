@@ -73,10 +73,10 @@ void print(const char* tag, const std::map<std::string, AttributeValue>& d) {
 
 // The lift pressure here: i_c = (Gs - 1)(1 - n) ~ 0.86 at n ~ 0.51, times gamma_w and the ~7.6 mm
 // of bed above the source's centre, ~64 Pa. The steady Darcy solution of this grid (uniform k,
-// drained top) gives a source-minus-surface pressure of 0.30 Q gamma_w / (k h), so the critical
-// inflow is ~1.1e-7 m^3/s (docs/water.md, Sand boiling).
+// drained top, surface at 2.0 cells) gives a source-minus-surface pressure of 0.33 Q gamma_w / (k h),
+// so the critical inflow is ~1.0e-7 m^3/s (docs/water.md, Sand boiling).
 TEST_F(BoilingStage, InflowAboveCriticalLiftsTheGrainsAboveTheSource) {
-  // 6e-7 m^3/s, ~5.5 times the critical inflow.
+  // 6e-7 m^3/s, ~6 times the critical inflow.
   const auto d = inject(6e-7, "above");
   print("above", d);
   EXPECT_GT(value(d, "inject/source_mean_driving_pressure_pa"), value(d, "inject/critical_pressure_pa"));
@@ -89,7 +89,7 @@ TEST_F(BoilingStage, InflowAboveCriticalLiftsTheGrainsAboveTheSource) {
 }
 
 TEST_F(BoilingStage, InflowBelowCriticalLeavesTheBedInPlace) {
-  // 5e-8 m^3/s, about half the critical inflow.
+  // 5e-8 m^3/s, half the critical inflow: steady driving pressure 33 Pa.
   const auto d = inject(5e-8, "below");
   print("below", d);
   EXPECT_LT(value(d, "inject/source_mean_driving_pressure_pa"), value(d, "inject/critical_pressure_pa"));
