@@ -39,15 +39,17 @@ Overburden overburden_above(const StageRun& run, const CellIndex& source) {
   const Vec3 size = d.size();
   o.porosity = 1.0 - solid / (size.x() * size.y() * (o.surface_z - d.lo.z()));
   const WaterParameters& w = run.water->grid().parameters();
-  const double rho_w = w.unit_weight / run.sim.gravity().norm();
-  o.critical_gradient = critical_hydraulic_gradient(mass / solid / rho_w, o.porosity);
+  // Gs = rho_s g / gamma_w; without gravity the grains weigh nothing and any gradient lifts them.
+  const double g = run.sim.gravity().norm();
+  o.critical_gradient = g > 0 ? critical_hydraulic_gradient(mass / solid * g / w.unit_weight, o.porosity) : 0.0;
   const double source_z = d.lo.z() + (source[2] + 0.5) * h;
   o.critical_pressure = o.critical_gradient * w.unit_weight * std::max(o.surface_z - source_z, 0.0);
   return o;
 }
 
-// Excess pressure in the source's column at height z, linear between the cell centres: the
-// pressure at the bed surface, which the water above the bed holds whatever the grains do.
+// Excess pressure in the source's column at height z, linear between the cell centres. Taken at
+// the bed surface: that much of the source's pressure is held by the water above the bed and
+// lifts no grain.
 double column_pressure_at(const PoreWaterGrid& grid, const CellIndex& source, double z) {
   const CellGrid& cells = grid.cells();
   const double u = std::clamp((z - cells.lo[2]) / cells.h - 0.5, 0.0, cells.n[2] - 1.0);
