@@ -109,8 +109,7 @@ ImpactErrors impact_errors(double restitution, int steps_per_contact) {
   }
   const ParticleArrays& q = sim.particles();
   const double e = (q.velocity[1].x() - q.velocity[0].x()) / v0;
-  return {std::abs(e - exact.restitution) / exact.restitution,
-          std::abs(duration * omega - exact.duration_omega) / exact.duration_omega};
+  return {{e, exact.restitution}, {duration * omega, exact.duration_omega}};
 }
 
 Simulation sphere_on_floor(double zeta, double mu, double time_step_safety) {
@@ -125,13 +124,13 @@ Simulation sphere_on_floor(double zeta, double mu, double time_step_safety) {
                     std::move(walls), s);
 }
 
-double static_overlap_error(double damped_periods, double time_step_safety) {
+AnalyticalComparison static_overlap(double damped_periods, double time_step_safety) {
   Simulation sim = sphere_on_floor(0.3, 0.5, time_step_safety);
   const double m = sim.particles().mass[0];
   const double period = 2 * M_PI * std::sqrt(m / kKn);
   sim.run(static_cast<long long>(damped_periods * period / sim.time_step()));
   const double overlap = kR - sim.particles().position[0].z();
-  return std::abs(overlap / (m * kG / kKn) - 1.0);
+  return {overlap, m * kG / kKn};
 }
 
 RollingErrors rolling_errors(double time_step_safety) {
@@ -144,8 +143,7 @@ RollingErrors rolling_errors(double time_step_safety) {
   const double slip_time = 2.0 / 7.0 * v0 / (mu * kG);
   sim.run(static_cast<long long>(3 * slip_time / sim.time_step()));
   const ParticleArrays& q = sim.particles();
-  return {std::abs(q.velocity[0].x() / v0 / (5.0 / 7.0) - 1.0),
-          std::abs(q.velocity[0].x() - q.angular_velocity[0].y() * kR) / v0};
+  return {{q.velocity[0].x() / v0, 5.0 / 7.0}, {std::abs(q.velocity[0].x() - q.angular_velocity[0].y() * kR) / v0, 0}};
 }
 
 ChainRun chain_wave(int axis, double pulse_length) {

@@ -2,15 +2,16 @@
 // The DEM's analytical checks (SPEC §7), each a function of its resolution so the tests and the
 // `liqdem verify` sweep run the same scene. Errors are relative unless said otherwise.
 #include "core/integration/Simulation.hpp"
+#include "core/verification/AnalyticalComparison.hpp"
 
 namespace liqdem::verification {
 
 // Two equal spheres meet head-on (no-tension linear spring-dashpot, damping from restitution e)
-// against spring_dashpot_impact: relative errors of the rebound ratio and of the contact
-// duration, the latter interpolated where k x + c x' changes sign.
+// against spring_dashpot_impact: the rebound ratio and the contact duration times omega, the
+// latter interpolated where k x + c x' changes sign.
 struct ImpactErrors {
-  double restitution;
-  double duration;
+  AnalyticalComparison restitution;
+  AnalyticalComparison duration;
 };
 ImpactErrors impact_errors(double restitution, int steps_per_contact);
 
@@ -18,15 +19,15 @@ ImpactErrors impact_errors(double restitution, int steps_per_contact);
 // Direct stiffness, so time_step_safety is the fraction of the stable limit the run uses.
 Simulation sphere_on_floor(double zeta, double mu, double time_step_safety = 0.5);
 
-// Relative error of the static overlap m g / kn after `damped_periods` periods of settling.
-double static_overlap_error(double damped_periods, double time_step_safety = 0.5);
+// The overlap (m) after `damped_periods` periods of settling against the static m g / kn.
+AnalyticalComparison static_overlap(double damped_periods, double time_step_safety = 0.5);
 
 // A settled sphere set sliding at v0 without spin on a floor with friction mu rolls at 5/7 v0
-// (I = 2/5 m r^2). After three slip times 2 v0 / (7 mu g): relative error of v / v0 against 5/7
-// and the contact point's slip speed over v0.
+// (I = 2/5 m r^2). After three slip times 2 v0 / (7 mu g): v / v0 against 5/7 and the contact
+// point's slip speed over v0 against 0.
 struct RollingErrors {
-  double speed;
-  double slip;
+  AnalyticalComparison speed;
+  AnalyticalComparison slip;
 };
 RollingErrors rolling_errors(double time_step_safety);
 

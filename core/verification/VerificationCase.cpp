@@ -23,7 +23,7 @@ std::vector<VerificationCase> verification_cases() {
                    1e-3,
                    [](double steps) {
                      const ImpactErrors e = impact_errors(0.5, static_cast<int>(steps));
-                     return std::vector<double>{e.restitution, e.duration};
+                     return std::vector<AnalyticalComparison>{e.restitution, e.duration};
                    }});
   cases.push_back({"energy_drift",
                    "125 undamped frictionless spheres in a box for 0.25 s: largest |E(t) - E(0)| / E(0)",
@@ -37,7 +37,7 @@ std::vector<VerificationCase> verification_cases() {
                    [](double per_limit) {
                      // 0.25 s: 1e5 steps at a quarter of this scene's stable limit, as the test.
                      const long long steps = static_cast<long long>(25000 * per_limit);
-                     return std::vector<double>{energy_drift(1.0 / per_limit, steps - steps % 1000).worst};
+                     return std::vector<AnalyticalComparison>{{energy_drift(1.0 / per_limit, steps - steps % 1000).worst, 0}};
                    }});
   cases.push_back({"chain_wave",
                    "400-sphere chain, E 1e8 Pa: pulse speed vs the chain's long-wave speed a sqrt(k / m), P and S "
@@ -51,8 +51,8 @@ std::vector<VerificationCase> verification_cases() {
                    0.02,
                    [](double length) {
                      const ChainRun p = chain_wave(0, length), s = chain_wave(1, length);
-                     return std::vector<double>{std::abs(p.measured_speed / p.chain_speed - 1),
-                                                std::abs(s.measured_speed / s.chain_speed - 1)};
+                     return std::vector<AnalyticalComparison>{{p.measured_speed, p.chain_speed},
+                                                              {s.measured_speed, s.chain_speed}};
                    }});
   cases.push_back({"static_overlap",
                    "sphere resting on a floor under gravity: overlap vs m g / kn",
@@ -63,7 +63,7 @@ std::vector<VerificationCase> verification_cases() {
                    0,
                    "equilibrium is exact in the scheme; the error is the transient, decaying as exp(-zeta omega t)",
                    1e-6,
-                   [](double periods) { return std::vector<double>{static_overlap_error(periods)}; }});
+                   [](double periods) { return std::vector<AnalyticalComparison>{static_overlap(periods)}; }});
   cases.push_back({"rolling",
                    "sphere set sliding at v0 on a floor, mu 0.3: speed after 3 slip times vs 5/7 v0",
                    "steps per stable-limit step (1 / time_step_safety)",
@@ -75,7 +75,7 @@ std::vector<VerificationCase> verification_cases() {
                    0.01,
                    [](double per_limit) {
                      const RollingErrors e = rolling_errors(1.0 / per_limit);
-                     return std::vector<double>{e.speed, e.slip};
+                     return std::vector<AnalyticalComparison>{e.speed, e.slip};
                    }});
   cases.push_back({"column_diffusion",
                    "excess pore pressure diffusing out of a drained 1-D column vs Terzaghi's series (explicit update)",
@@ -89,7 +89,7 @@ std::vector<VerificationCase> verification_cases() {
                    [](double cells) {
                      const int N = static_cast<int>(cells);
                      const double dT = 0.05 / std::ceil(0.05 / (0.4 / (N * N)));
-                     return std::vector<double>{column_diffusion_error(N, dT, WaterUpdate::Explicit)};
+                     return std::vector<AnalyticalComparison>{{column_diffusion_error(N, dT, WaterUpdate::Explicit), 0}};
                    }});
   cases.push_back({"column_diffusion_implicit",
                    "the same column with the implicit update, 40 cells, against the time step",
@@ -101,7 +101,8 @@ std::vector<VerificationCase> verification_cases() {
                    "backward Euler, first order in dt",
                    0.01,
                    [](double per_T) {
-                     return std::vector<double>{column_diffusion_error(40, 1.0 / per_T, WaterUpdate::Implicit)};
+                     return std::vector<AnalyticalComparison>{
+                         {column_diffusion_error(40, 1.0 / per_T, WaterUpdate::Implicit), 0}};
                    }});
   cases.push_back({"water_conservation",
                    "closed periodic box, 120 moving spheres, Ew 2.2e9 Pa, k 1 m/s (implicit) and Ew 1e5, k 1e-4 "
@@ -114,8 +115,9 @@ std::vector<VerificationCase> verification_cases() {
                    "exact conservation: the residual is round-off",
                    1e-12,
                    [](double) {
-                     return std::vector<double>{closed_box_water_residual(WaterUpdate::Implicit, 2.2e9, 1.0),
-                                                closed_box_water_residual(WaterUpdate::Explicit, 1e5, 1e-4)};
+                     return std::vector<AnalyticalComparison>{
+                         {closed_box_water_residual(WaterUpdate::Implicit, 2.2e9, 1.0), 0},
+                         {closed_box_water_residual(WaterUpdate::Explicit, 1e5, 1e-4), 0}};
                    }});
   // The coupled bed's errors are set by the model (cells five grains wide, the DEM's settling
   // after a step load), not by a resolution the scene can refine: one run each. The first also
@@ -131,7 +133,7 @@ std::vector<VerificationCase> verification_cases() {
                    0.05,
                    [](double) {
                      const UndrainedLoading u = undrained_loading(WaterTransport::WithSkeleton);
-                     return std::vector<double>{std::abs(u.interior_ratio / u.B - 1)};
+                     return std::vector<AnalyticalComparison>{{u.interior_ratio, u.B}};
                    }});
   cases.push_back({"terzaghi_consolidation",
                    "the bed under a step load, drained top, B = 0.9: degree of consolidation U(T) vs Terzaghi, T 0.1..1",
@@ -142,7 +144,9 @@ std::vector<VerificationCase> verification_cases() {
                    0,
                    "a model error: the DEM's ~1 ms to reach the undrained state, six cells",
                    0.05,
-                   [](double) { return std::vector<double>{consolidation(WaterTransport::WithSkeleton, 1.0).worst}; }});
+                   [](double) {
+                     return std::vector<AnalyticalComparison>{{consolidation(WaterTransport::WithSkeleton, 1.0).worst, 0}};
+                   }});
   cases.push_back({"critical_gradient",
                    "20-layer bed under upward seepage: heave gradient vs Terzaghi's (Gs - 1)(1 - n), consistent form",
                    "run",
@@ -154,9 +158,17 @@ std::vector<VerificationCase> verification_cases() {
                    0.10,
                    [](double) {
                      const Heave h = upward_seepage_heave(SeepageForceForm::BedVolume);
-                     return std::vector<double>{std::abs(h.gradient / h.critical_gradient - 1)};
+                     return std::vector<AnalyticalComparison>{{h.gradient, h.critical_gradient}};
                    }});
   return cases;
+}
+
+VerificationRun run_verification_once(const VerificationCase& c, double resolution) {
+  const auto t0 = std::chrono::steady_clock::now();
+  VerificationRun run{resolution, c.compare(resolution), {}, 0};
+  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const AnalyticalComparison& comparison : run.comparisons) run.errors.push_back(comparison.error());
+  return run;
 }
 
 VerificationResult run_verification_case(const VerificationCase& c, bool quick) {
@@ -165,9 +177,7 @@ VerificationResult run_verification_case(const VerificationCase& c, bool quick) 
   const std::vector<double>& sweep = quick ? c.quick_sweep : c.sweep;
   result.orders.assign(c.error_names.size(), {});
   for (double resolution : sweep) {
-    const auto t0 = std::chrono::steady_clock::now();
-    VerificationRun run{resolution, c.errors(resolution), 0};
-    run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    VerificationRun run = run_verification_once(c, resolution);
     for (std::size_t e = 0; e < run.errors.size(); ++e) {
       double order = std::numeric_limits<double>::quiet_NaN();
       if (!result.runs.empty()) {

@@ -1,9 +1,11 @@
 #pragma once
 // The analytical cases `liqdem verify` sweeps: each a function of one resolution parameter that
-// returns its errors against the closed form; the sweep times every run.
+// returns its measured quantities with their closed forms; the sweep times every run.
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "core/verification/AnalyticalComparison.hpp"
 
 namespace liqdem::verification {
 
@@ -18,12 +20,14 @@ struct VerificationCase {
   double expected_order = 0;
   std::string order_note;  // why that order
   double tolerance = 0;    // largest error accepted at the finest resolution
-  std::function<std::vector<double>(double resolution)> errors;
+  // One comparison per error name.
+  std::function<std::vector<AnalyticalComparison>(double resolution)> compare;
 };
 
 struct VerificationRun {
   double resolution = 0;
-  std::vector<double> errors;
+  std::vector<AnalyticalComparison> comparisons;
+  std::vector<double> errors;  // each comparison's error()
   double wall_seconds = 0;
 };
 
@@ -40,6 +44,9 @@ struct VerificationResult {
 
 // Every case of SPEC §7 that is a function of a resolution.
 std::vector<VerificationCase> verification_cases();
+
+// One run of the case at `resolution`, timed.
+VerificationRun run_verification_once(const VerificationCase& c, double resolution);
 
 // Runs the case over its sweep (or quick sweep), timing each run.
 VerificationResult run_verification_case(const VerificationCase& c, bool quick);

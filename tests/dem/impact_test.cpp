@@ -41,7 +41,7 @@ TEST(Impact, RestitutionAndDurationConvergeToClosedForm) {
   double previous = 1;
   for (int steps : {12, 25, 50, 100, 200}) {
     const verification::ImpactErrors got = verification::impact_errors(0.5, steps);
-    const double err_e = got.restitution, err_t = got.duration;
+    const double err_e = got.restitution.error(), err_t = got.duration.error();
     std::printf("%13d  %15.3e  %12.3e\n", steps, err_e, err_t);
     if (steps >= 50) {
       EXPECT_LE(err_e, 1e-3) << steps << " steps per contact";

@@ -10,7 +10,7 @@ namespace {
 // At rest the spring carries the weight exactly: overlap = m g / kn. The residual after 400
 // damped periods is far below 1e-6 (decay e^{-zeta w t}), so 1e-6 tests the force balance.
 TEST(SingleSphere, StaticOverlapIsWeightOverStiffness) {
-  EXPECT_LE(verification::static_overlap_error(400), 1e-6);
+  EXPECT_LE(verification::static_overlap(400).error(), 1e-6);
 }
 
 // Coulomb friction slows the centre and spins the sphere until the contact point stops
@@ -18,9 +18,9 @@ TEST(SingleSphere, StaticOverlapIsWeightOverStiffness) {
 // Tangential spring oscillations after the transition are damped; 1% is the bound.
 TEST(SingleSphere, SlidingSphereRollsAtFiveSeventhsOfItsSpeed) {
   const verification::RollingErrors e = verification::rolling_errors(0.5);
-  EXPECT_LE(e.speed, 0.01);
+  EXPECT_LE(e.speed.error(), 0.01);
   // Rolling without slip: the contact point is at rest.
-  EXPECT_LE(e.slip, 1e-3);
+  EXPECT_LE(e.slip.error(), 1e-3);
 }
 
 }  // namespace

@@ -19,7 +19,7 @@ VerificationCase known_case() {
           .expected_order = 2,
           .order_note = "by construction",
           .tolerance = 0.01,
-          .errors = [](double n) { return std::vector<double>{3 / (n * n), 1 / n}; }};
+          .compare = [](double n) { return std::vector<AnalyticalComparison>{{3 / (n * n), 0}, {1 / n, 0}}; }};
 }
 
 TEST(VerificationSweep, ObservedOrdersAndToleranceAreThoseOfTheErrors) {
