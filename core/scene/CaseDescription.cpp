@@ -1,6 +1,9 @@
 #include "core/scene/CaseDescription.hpp"
 
+#include <algorithm>
+
 #include "core/scene/CaseParsing.hpp"
+#include "core/verification/VerificationCase.hpp"
 
 namespace liqdem {
 
@@ -41,6 +44,36 @@ std::optional<StartFrom> parse_start_from(const json& v, const std::string& path
   return std::nullopt;
 }
 
+std::optional<VerificationSceneSpec> parse_verification(const json& v, const std::string& path,
+                                                        CaseErrors& errors) {
+  ObjectReader r(v, path, "verification", errors);
+  const auto name = r.string("case", Need::Required, "the name of a verification case");
+  const json* resolution = r.take("resolution");
+  if (!name) return std::nullopt;
+  const std::vector<verification::VerificationCase> cases = verification::verification_cases();
+  const auto c = std::find_if(cases.begin(), cases.end(), [&](const auto& k) { return k.name == *name; });
+  if (c == cases.end()) {
+    std::vector<std::string_view> names;
+    for (const auto& k : cases) names.push_back(k.name);
+    r.error("case", "expected one of " + quoted_list(names) + ", got \"" + *name + "\"");
+    return std::nullopt;
+  }
+  VerificationSceneSpec spec{*name, c->sweep.back()};
+  if (resolution) {
+    const auto value = read_number(*resolution, r.path_of("resolution"), positive(), errors);
+    if (!value) return std::nullopt;
+    if (std::find(c->sweep.begin(), c->sweep.end(), *value) == c->sweep.end()) {
+      std::string sweep;
+      for (double x : c->sweep) sweep += (sweep.empty() ? "" : ", ") + format_number(x);
+      r.error("resolution", "expected one of the " + c->resolution_name + " that " + *name + " sweeps (" + sweep +
+                                "), got " + format_number(*value));
+      return std::nullopt;
+    }
+    spec.resolution = *value;
+  }
+  return spec;
+}
+
 }  // namespace
 
 CaseInvalid::CaseInvalid(std::vector<CaseError> errors)
@@ -56,6 +89,13 @@ CaseDescription parse_case_into(const json& case_json, const CaseLimits& limits,
         static_cast<int>(r.integer("format_version", 1, 1, Need::Optional, "").value_or(1));
     c.name = r.string("name", Need::Optional, "").value_or("");
     c.description = r.string("description", Need::Optional, "").value_or("");
+    if (const json* verification = r.take("verification")) {
+      c.verification = parse_verification(*verification, r.path_of("verification"), errors);
+      for (std::string_view key : {"scene", "start_from", "stages"})
+        if (r.take(key))
+          r.error(key, "not allowed beside verification, which runs its own analytical scene");
+      return c;
+    }
     const json* start = r.take("start_from");
     if (start) c.start_from = parse_start_from(*start, r.path_of("start_from"), errors);
     case_parsing::SceneFacts facts;

@@ -229,10 +229,18 @@ struct JobStart {
 };
 using StartFrom = std::variant<ResultFileStart, JobStart>;
 
+// One of `liqdem verify`'s analytical cases (core/verification/VerificationCase.hpp) at one
+// point of its sweep, run in place of a scene and its stages.
+struct VerificationSceneSpec {
+  std::string case_name;
+  double resolution = 0.0;  // one of the case's sweep values; default its finest
+};
+
 struct CaseDescription {
   int format_version = 1;
   std::string name;
   std::string description;
+  std::optional<VerificationSceneSpec> verification;  // set: scene, start_from and stages are empty
   SceneSpec scene;
   std::optional<StartFrom> start_from;
   std::vector<StageSpec> stages;

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "core/verification/VerificationCase.hpp"
+
 namespace liqdem {
 
 using namespace case_vocabulary;
@@ -13,7 +15,9 @@ std::string_view cell_series_name(CellSeries s) { return name_of<CellSeries>(kCe
 
 const std::vector<CaseObjectKind>& case_object_kinds() {
   static const std::vector<CaseObjectKind> kinds = {
-      {"case", {"format_version", "name", "description", "scene", "start_from", "stages"}},
+      {"case",
+       {"format_version", "name", "description", "verification", "scene", "start_from", "stages"}},
+      {"verification", {"case", "resolution"}},
       {"start_from", {"result", "job"}},
       {"scene",
        {"domain", "particles", "material", "contact", "water", "walls", "gravity", "time_step",
@@ -56,6 +60,16 @@ template <class E>
 CaseEnumeration enumeration(std::string_view name, NamedValues<E> table) {
   return {name, names_of(table)};
 }
+
+// The names of verification_cases(), kept for the views case_enumerations() hands out.
+CaseEnumeration verification_case_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& c : verification::verification_cases()) out.push_back(c.name);
+    return out;
+  }();
+  return {"verification_case", {names.begin(), names.end()}};
+}
 }  // namespace
 
 const std::vector<CaseEnumeration>& case_enumerations() {
@@ -68,6 +82,7 @@ const std::vector<CaseEnumeration>& case_enumerations() {
       enumeration<ControlMode>("control_mode", kControlModes),
       enumeration<Series>("series", kSeries),
       enumeration<CellSeries>("cell_series", kCellSeries),
+      verification_case_names(),
   };
   return enums;
 }

@@ -12,6 +12,7 @@
 #include "core/stages/RunLimits.hpp"
 #include "core/stages/SkemptonDiagnostics.hpp"
 #include "core/stages/TorsionShearStage.hpp"
+#include "core/verification/VerificationSceneRun.hpp"
 
 namespace liqdem {
 
@@ -44,6 +45,7 @@ void run_stage(StageRun& run, const StageSpec& stage) {
 
 RunSummary run_case(const nlohmann::json& case_json, const RunOptions& options) {
   const CaseDescription c = parse_case(case_json);
+  if (c.verification) return verification::run_verification_scene(*c.verification, case_json, options);
   std::optional<std::filesystem::path> start_file = options.start_from;
   if (!start_file && c.start_from) {
     if (const auto* file = std::get_if<ResultFileStart>(&*c.start_from)) start_file = file->path;

@@ -291,6 +291,17 @@ const Malformed kMalformed[] = {
      "/start_from", "exactly one of result"},
     {"empty job id", S, R"([{"op":"replace","path":"/start_from","value":{"job":""}}])",
      "/start_from/job", "expected a job id"},
+    {"unknown verification case", T,
+     R"([{"op":"remove","path":"/scene"},{"op":"remove","path":"/stages"},
+         {"op":"add","path":"/verification","value":{"case":"impakt","resolution":50}}])",
+     "/verification/case", "expected one of \"impact\", \"energy_drift\", "},
+    {"verification beside a scene", T,
+     R"([{"op":"add","path":"/verification","value":{"case":"impact"}}])", "/scene",
+     "not allowed beside verification", 2},
+    {"unknown key in verification", T,
+     R"([{"op":"remove","path":"/scene"},{"op":"remove","path":"/stages"},
+         {"op":"add","path":"/verification","value":{"case":"impact","steps":50}}])",
+     "/verification/steps", "unknown key \"steps\"; allowed here: \"case\", \"resolution\""},
 };
 
 void PrintTo(const Malformed& m, std::ostream* os) { *os << m.label; }

@@ -24,7 +24,7 @@ TEST(CaseExamples, EveryExampleAndTestCaseParses) {
     SCOPED_TRACE(f.string());
     try {
       const CaseDescription c = parse_case(read_json(f));
-      EXPECT_FALSE(c.stages.empty());
+      EXPECT_TRUE(c.verification || !c.stages.empty());
       EXPECT_TRUE(validate_case(read_json(f)).empty());
     } catch (const CaseInvalid& e) {
       ADD_FAILURE() << describe(e);
