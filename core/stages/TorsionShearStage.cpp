@@ -148,7 +148,7 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   plate_start /= plate_mass;
 
   // Consolidation drains through the top, as a laboratory specimen does before its valves close.
-  // Then the specimen is sealed at the cap; the water above it stays drained.
+  // Then the specimen is sealed at the cap; the water above it is held at zero excess pressure.
   CapPressure* cap_pressure = nullptr;
   std::vector<std::size_t> reservoir;  // the cells above the cap while it is sealed
   if (run.water) {
@@ -258,8 +258,6 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     measure();
     if (!cycling) return false;
     const double cycles = (sim.time() - *t_cycles) * f;
-    // Settled early, the cycles end before the stage's longest time.
-    if (cycles >= load.control.cycles) return true;
     da.add(static_cast<long>(std::floor(cycles)), displacement / specimen_height);
     max_ru = std::max(max_ru, ru);
     if (!liquefied && (ru >= load.liquefaction.pore_pressure_ratio ||
@@ -267,7 +265,8 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
       liquefied = true;
       cycles_to_liquefaction = cycles;
     }
-    return liquefied && load.liquefaction.stop;
+    // Settled early, the cycles end before the stage's longest time.
+    return (liquefied && load.liquefaction.stop) || cycles >= load.control.cycles;
   });
   // The stage's boundary models end with it; a later stage declares its own.
   std::erase_if(sim.models(), [&](const std::unique_ptr<StepModel>& m) {
