@@ -194,7 +194,7 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
             "the settling criterion needs a consolidation_time > 0 s, the longest the consolidation may take");
   if (drainage == Drainage::Undrained && !confining)
     r.error("confining_pressure",
-            "undrained shear replaces the y walls with the confining pressure Pc: give it in Pa");
+            "undrained shear loads the sides with the confining pressure Pc: give it in Pa");
   if (drainage == Drainage::ConstantVolume && confining)
     r.error("confining_pressure",
             "constant_volume keeps the rigid y walls (the specimen keeps its width): remove "
