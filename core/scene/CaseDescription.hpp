@@ -185,6 +185,12 @@ struct CyclicControl {
 
 enum class Drainage { Undrained, ConstantVolume };
 
+// What holds the specimen's y sides in torsion shear.
+enum class Sides {
+  Membrane,  // the paper's: Fc = (Pc - u) pi r^2 on types 3 and 4, the y walls only as stops
+  Walls,     // the rigid y walls: the cells then see every volume change (x periodic, base, cap)
+};
+
 struct LiquefactionCriteria {
   double pore_pressure_ratio = 0.95;      // ru at or above this
   double double_amplitude_strain = 0.05;  // or peak-to-peak shear strain in one cycle at or above
@@ -201,6 +207,7 @@ struct TorsionShearLoading {
   std::optional<double> consolidation_strain_rate;
   CyclicControl control;
   Drainage drainage = Drainage::Undrained;
+  Sides sides = Sides::Membrane;    // constant volume: always walls
   LiquefactionCriteria liquefaction;
 };
 

@@ -11,6 +11,7 @@ using case_vocabulary::ControlMode;
 using case_vocabulary::kCellSeries;
 using case_vocabulary::kControlModes;
 using case_vocabulary::kDrainages;
+using case_vocabulary::kSides;
 using case_vocabulary::kSeries;
 using case_vocabulary::kStageTypes;
 
@@ -171,6 +172,8 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
   const auto drainage = r.enumeration<Drainage>("drainage", kDrainages, Need::Required,
                                                 "\"undrained\" or \"constant_volume\"");
   if (drainage) t.drainage = *drainage;
+  const auto sides = r.enumeration<Sides>("sides", kSides, Need::Optional, "");
+  t.sides = sides.value_or(t.drainage == Drainage::ConstantVolume ? Sides::Walls : Sides::Membrane);
   if (const json* l = r.take("liquefaction"))
     t.liquefaction = parse_liquefaction(*l, r.path_of("liquefaction"), ctx.errors);
 
@@ -192,9 +195,15 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
   if (t.consolidation_strain_rate && !(t.consolidation_time > 0))
     r.error("consolidation_strain_rate",
             "the settling criterion needs a consolidation_time > 0 s, the longest the consolidation may take");
-  if (drainage == Drainage::Undrained && !confining)
+  if (drainage == Drainage::ConstantVolume && t.sides == Sides::Membrane)
+    r.error("sides", "constant_volume keeps the rigid y walls: use \"walls\", or \"undrained\" drainage");
+  if (drainage == Drainage::Undrained && t.sides == Sides::Membrane && !confining)
     r.error("confining_pressure",
             "undrained shear loads the sides with the confining pressure Pc: give it in Pa");
+  if (drainage == Drainage::Undrained && t.sides == Sides::Walls && confining)
+    r.error("confining_pressure",
+            "with sides \"walls\" the rigid y walls carry the lateral stress: remove confining_pressure, or use "
+            "\"membrane\" sides");
   if (drainage == Drainage::ConstantVolume && confining)
     r.error("confining_pressure",
             "constant_volume keeps the rigid y walls (the specimen keeps its width): remove "

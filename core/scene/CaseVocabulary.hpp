@@ -32,6 +32,8 @@ inline constexpr std::pair<SeepageForce, std::string_view> kSeepageForces[] = {
 inline constexpr std::pair<Drainage, std::string_view> kDrainages[] = {
     {Drainage::Undrained, "undrained"}, {Drainage::ConstantVolume, "constant_volume"}};
 
+inline constexpr std::pair<Sides, std::string_view> kSides[] = {{Sides::Membrane, "membrane"}, {Sides::Walls, "walls"}};
+
 enum class ControlMode { Strain, Stress };
 inline constexpr std::pair<ControlMode, std::string_view> kControlModes[] = {
     {ControlMode::Strain, "strain"}, {ControlMode::Stress, "stress"}};

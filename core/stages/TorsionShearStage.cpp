@@ -88,14 +88,14 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
                                 " elements lie above the plate level, too few to cover the specimen; "
                                 "lower plate_level (now " + std::to_string(load.plate_level) + ")");
 
-  // Undrained, the sides are loaded by the cell pressure less the pore pressure behind the
-  // membrane; the y walls stay only as stops at the packed width. They take load once the pore
-  // pressure reaches Pc (liquefaction) and the membrane goes slack: the cells do not see lateral
-  // volume change, so nothing else would hold the grains in. At constant volume the walls are
-  // the sides: the specimen keeps its width as well as its height.
+  // Membrane sides are loaded by the cell pressure less the pore pressure behind the membrane;
+  // the y walls stay only as stops at the packed width. They take load once the pore pressure
+  // reaches Pc (liquefaction) and the membrane goes slack: the cells do not see lateral volume
+  // change, so nothing else would hold the grains in. With wall sides (and at constant volume)
+  // the walls are the sides: the specimen keeps its width.
   const bool undrained = load.drainage == Drainage::Undrained;
   ConfiningPressure* cell_pressure = nullptr;
-  if (undrained) {
+  if (load.sides == Sides::Membrane) {
     std::vector<double> sorted(radius);
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double column = std::sqrt(std::numbers::pi) * sorted[sorted.size() / 2];
