@@ -34,9 +34,9 @@ void CapPressure::add_forces(StepContext& ctx) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (std::abs(p.position[i].z() - z) >= p.radius[i]) continue;
     for_each_face_section(cells, p.position[i], p.radius[i], [&](int axis, std::size_t above, bool, double area) {
-      if (axis != 2 || cells.ijk(above)[2] != plane_) return;
-      face_solid_[above] += area;
       const auto f = cells.ijk(above);
+      if (axis != 2 || f[2] != plane_) return;
+      face_solid_[above] += area;
       crossings_.push_back({static_cast<std::uint32_t>(i), above, cells.index(f[0], f[1], plane_ - 1), area});
     });
   }
