@@ -189,7 +189,7 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
         ctx.errors.add("/scene/walls", "torsion_shear stage " + ctx.path + " needs the wall \"" +
                                            std::string(face_name(f)) +
                                            "\" (base elements touch the base; the y walls mark "
-                                           "the sides and are replaced by Pc)");
+                                           "the sides, held by them or by Pc)");
     }
   }
   if (t.consolidation_strain_rate && !(t.consolidation_time > 0))
