@@ -51,8 +51,8 @@ std::optional<VerificationSceneSpec> parse_verification(const json& v, const std
   const json* resolution = r.take("resolution");
   if (!name) return std::nullopt;
   const std::vector<verification::VerificationCase> cases = verification::verification_cases();
-  const auto c = std::find_if(cases.begin(), cases.end(), [&](const auto& k) { return k.name == *name; });
-  if (c == cases.end()) {
+  const verification::VerificationCase* c = verification::find_verification_case(cases, *name);
+  if (!c) {
     std::vector<std::string_view> names;
     for (const auto& k : cases) names.push_back(k.name);
     r.error("case", "expected one of " + quoted_list(names) + ", got \"" + *name + "\"");

@@ -32,9 +32,8 @@ Overburden overburden_above(const StageRun& run, const CellIndex& source) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     solid += p.volume(i);
     mass += p.mass[i];
-    const Vec3 x(d.wrap_x(p.position[i].x()), p.position[i].y(), p.position[i].z());
-    const Vec3 c = ((x - d.lo) / h).array().floor();
-    if (c.x() == source[0] && c.y() == source[1] && c.z() >= source[2]) o.column.push_back(i);
+    const auto c = cells.ijk(cells.cell_containing(Vec3(d.wrap_x(p.position[i].x()), p.position[i].y(), p.position[i].z())));
+    if (c[0] == source[0] && c[1] == source[1] && c[2] >= source[2]) o.column.push_back(i);
   }
   const Vec3 size = d.size();
   o.porosity = 1.0 - solid / (size.x() * size.y() * (o.surface_z - d.lo.z()));

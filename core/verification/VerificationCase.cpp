@@ -10,6 +10,12 @@
 
 namespace liqdem::verification {
 
+const VerificationCase* find_verification_case(const std::vector<VerificationCase>& cases, std::string_view name) {
+  for (const VerificationCase& c : cases)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
 std::vector<VerificationCase> verification_cases() {
   std::vector<VerificationCase> cases;
   cases.push_back({"impact",

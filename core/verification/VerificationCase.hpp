@@ -3,6 +3,7 @@
 // returns its measured quantities with their closed forms; the sweep times every run.
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/verification/AnalyticalComparison.hpp"
@@ -44,6 +45,9 @@ struct VerificationResult {
 
 // Every case of SPEC §7 that is a function of a resolution.
 std::vector<VerificationCase> verification_cases();
+
+// The case of `cases` named `name`, or nullptr.
+const VerificationCase* find_verification_case(const std::vector<VerificationCase>& cases, std::string_view name);
 
 // One run of the case at `resolution`, timed.
 VerificationRun run_verification_once(const VerificationCase& c, double resolution);

@@ -153,13 +153,13 @@ VerifySummary run_verify(const VerifyOptions& options, std::ostream& out) {
   const std::vector<VerificationCase> all = verification_cases();
   std::vector<const VerificationCase*> chosen;
   for (const std::string& name : options.only) {
-    const auto it = std::find_if(all.begin(), all.end(), [&](const VerificationCase& c) { return c.name == name; });
-    if (it == all.end()) {
+    const VerificationCase* found = find_verification_case(all, name);
+    if (!found) {
       std::string names;
       for (const VerificationCase& c : all) names += (names.empty() ? "" : ", ") + c.name;
       throw std::invalid_argument("verify: no case '" + name + "'; the cases are " + names);
     }
-    chosen.push_back(&*it);
+    chosen.push_back(found);
   }
   if (options.only.empty())
     for (const VerificationCase& c : all) chosen.push_back(&c);

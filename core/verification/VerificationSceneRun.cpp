@@ -11,8 +11,8 @@ namespace liqdem::verification {
 RunSummary run_verification_scene(const VerificationSceneSpec& spec, const nlohmann::json& case_json,
                                   const RunOptions& options) {
   const std::vector<VerificationCase> cases = verification_cases();
-  const auto c = std::find_if(cases.begin(), cases.end(), [&](const auto& k) { return k.name == spec.case_name; });
-  if (c == cases.end()) throw std::logic_error("parse_case accepted the unknown verification case " + spec.case_name);
+  const VerificationCase* c = find_verification_case(cases, spec.case_name);
+  if (!c) throw std::logic_error("parse_case accepted the unknown verification case " + spec.case_name);
   // The analytical case runs in one call; progress is only its start and its end.
   auto report = [&](double fraction) {
     if (options.on_progress) options.on_progress({fraction, 0.0, spec.case_name, 0.0, 0.0});

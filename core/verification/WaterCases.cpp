@@ -6,18 +6,6 @@
 
 namespace liqdem::verification {
 
-namespace {
-
-Domain box(const Vec3& hi, bool periodic_x) {
-  Domain d;
-  d.lo = Vec3::Zero();
-  d.hi = hi;
-  d.periodic_x = periodic_x;
-  return d;
-}
-
-}  // namespace
-
 WaterParameters water_parameters(double Ew, double k, double gamma_w) {
   WaterParameters p;
   p.bulk_modulus = Ew;
@@ -38,7 +26,7 @@ double terzaghi_pressure(double zeta_over_H, double T) {
 double column_diffusion_error(int N, double dT, WaterUpdate update) {
   const double H = 1.0, h = H / N, P0 = 1000.0;
   const WaterParameters w = water_parameters(1e6, 1e-2, 1e4);
-  PoreWaterGrid grid(box(Vec3(h, h, H), false), h, w, update);
+  PoreWaterGrid grid(Domain{Vec3::Zero(), Vec3(h, h, H), false}, h, w, update);
   grid.set_max_explicit_substeps(1);
   grid.set_drained(DomainFace::ZHigh);
   ParticleArrays particles;
@@ -63,7 +51,7 @@ double column_diffusion_error(int N, double dT, WaterUpdate update) {
 
 double closed_box_water_residual(WaterUpdate update, double Ew, double k) {
   const double h = 0.01;
-  PoreWaterGrid grid(box(Vec3(0.04, 0.03, 0.03), true), h, water_parameters(Ew, k), update);
+  PoreWaterGrid grid(Domain{Vec3::Zero(), Vec3(0.04, 0.03, 0.03), true}, h, water_parameters(Ew, k), update);
   grid.set_max_explicit_substeps(1000);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> ux(0.0, 0.04), uyz(0.002, 0.028), jitter(-2e-5, 2e-5);

@@ -12,13 +12,7 @@ namespace {
 constexpr double h = 0.01;  // cell edge
 const Vec3 gravity(0.0, 0.0, -9.81);
 
-Domain grid_domain() {
-  Domain d;
-  d.lo = Vec3::Zero();
-  d.hi = Vec3(2 * h, 2 * h, 2 * h);
-  d.periodic_x = true;
-  return d;
-}
+const Domain grid_domain{Vec3::Zero(), Vec3(2 * h, 2 * h, 2 * h), true};
 
 // A 2 x 2 x 2 grid of cells, closed (k = 0), sealed at the face plane z = h.
 PoreWaterGrid sealed_grid() {
@@ -26,7 +20,7 @@ PoreWaterGrid sealed_grid() {
   w.bulk_modulus = 2.2e8;
   w.permeability = 0.0;
   w.unit_weight = 9810;
-  PoreWaterGrid grid(grid_domain(), h, w);
+  PoreWaterGrid grid(grid_domain, h, w);
   grid.seal_faces(2, 1);
   return grid;
 }
@@ -36,8 +30,7 @@ void push_with_cap(const PoreWaterGrid& grid, ParticleArrays& p) {
   CapPressure cap(grid, 1, {0});
   cap.engage();
   for (auto& f : p.force) f.setZero();
-  const Domain d = grid_domain();
-  StepContext ctx{p, d, gravity, 0.0, 1e-6, 1};
+  StepContext ctx{p, grid_domain, gravity, 0.0, 1e-6, 1};
   cap.add_forces(ctx);
 }
 
