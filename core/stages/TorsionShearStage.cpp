@@ -184,7 +184,9 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
       // excess pressure. Left to Darcy flow through the plate's grains, the water the moving plate
       // leaves behind would pull it on into the specimen, a negative stiffness beside the cap's.
       PoreWaterGrid& grid = run.water->grid();
-      grid.seal_faces(2, cap);
+      std::vector<char> in_cap(sim.particles().size(), 0);
+      for (std::uint32_t i : typed.plate) in_cap[i] = 1;
+      grid.hold_specimen_under_cap(cap, std::move(in_cap));
       for (std::size_t c = 0; c < grid.cells().cell_count(); ++c)
         if (grid.cells().ijk(c)[2] >= cap) {
           grid.set_prescribed_pressure(c, 0.0);

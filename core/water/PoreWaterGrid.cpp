@@ -99,8 +99,26 @@ void PoreWaterGrid::seal_faces(int axis, int index) {
   rebuild_topology();
 }
 
+void PoreWaterGrid::hold_specimen_under_cap(int plane, std::vector<char> in_cap) {
+  if (!have_pore_volume_) throw std::logic_error("PoreWaterGrid::hold_specimen_under_cap called before reset_pore_volume");
+  const std::size_t swept = geometry_.shares.offset.empty() ? 0 : geometry_.shares.offset.size() - 1;
+  if (in_cap.size() != swept)
+    throw std::invalid_argument("water cap: " + std::to_string(in_cap.size()) + " cap flags for the " +
+                                std::to_string(swept) + " particles of the last water step");
+  seal_faces(2, plane);
+  if (under_cap_) under_cap_->fold(grid_, -1.0, geometry_);
+  under_cap_ = SpecimenUnderCap{plane, std::move(in_cap)};
+  under_cap_->fold(grid_, +1.0, geometry_);
+  compute_pore_volume();
+}
+
 void PoreWaterGrid::clear_seals() {
   for (auto& s : sealed_) s.clear();
+  if (under_cap_) {
+    under_cap_->fold(grid_, -1.0, geometry_);
+    under_cap_.reset();
+    compute_pore_volume();
+  }
   rebuild_topology();
 }
 
@@ -201,8 +219,18 @@ void PoreWaterGrid::compute_pore_volume() {
   }
 }
 
+void PoreWaterGrid::sweep(const ParticleArrays& particles, double dt, bool with_flux) {
+  sweep_water_geometry(grid_, particles, dt, with_flux, geometry_, threads_);
+  if (!under_cap_) return;
+  if (under_cap_->in_cap.size() != particles.size())
+    throw std::invalid_argument("water cap: " + std::to_string(under_cap_->in_cap.size()) + " cap flags for " +
+                                std::to_string(particles.size()) + " particles");
+  under_cap_->fold(grid_, +1.0, geometry_);
+  if (with_flux) under_cap_->keep_cap_flux(grid_, particles, dt, geometry_.flux);
+}
+
 void PoreWaterGrid::reset_pore_volume(const ParticleArrays& particles) {
-  sweep_water_geometry(grid_, particles, 0.0, false, geometry_, threads_);
+  sweep(particles, 0.0, false);
   compute_pore_volume();
   have_pore_volume_ = true;
 }
@@ -228,7 +256,7 @@ void PoreWaterGrid::advance(const ParticleArrays& particles, double dt) {
   if (!have_pore_volume_) throw std::logic_error("PoreWaterGrid::advance called before reset_pore_volume");
   require(std::isfinite(dt) && dt > 0.0, "time step", dt, "a finite value > 0 s");
   old_pore_.swap(pore_);
-  sweep_water_geometry(grid_, particles, dt, transport_ == WaterTransport::WithSkeleton, geometry_, threads_);
+  sweep(particles, dt, transport_ == WaterTransport::WithSkeleton);
   compute_pore_volume();
   compute_carried_water(dt);
   if (update_ == WaterUpdate::Explicit)
@@ -240,8 +268,10 @@ void PoreWaterGrid::advance(const ParticleArrays& particles, double dt) {
 // Water carried with the grains: across each face, its pore area times the grains' mean
 // normal velocity there, i.e. (A - A_solid) / A_solid times the solid volume flux (exact sections
 // times velocities). The ratio is capped at n / (1 - n) of the skeleton porosity cap, so a lone
-// grain crossing a face does not drag a face's worth of water. Face-based: water moves between
-// cells and none is created; at a drained face it comes from or goes to the reservoir beyond.
+// grain crossing a face does not drag a face's worth of water. Across the plane of a held cap
+// the rest of each face moves with the cap instead, a piston (SpecimenUnderCap). Face-based:
+// water moves between cells and none is created; at a drained face it comes from or goes to the
+// reservoir beyond.
 void PoreWaterGrid::compute_carried_water(double dt) {
   const std::size_t n = grid_.cell_count();
   carried_.assign(n, 0.0);
@@ -254,7 +284,9 @@ void PoreWaterGrid::compute_carried_water(double dt) {
     return std::min((face - solid_area) / solid_area, max_ratio) * solid_flux * dt;
   };
   for (const Face& f : carrying_faces_) {
-    const double w = carried(flux.low_area[f.b][f.axis], flux.low_flux[f.b][f.axis]);  // from a to b
+    const double w = under_cap_ && under_cap_->on_plane(grid_, f.b, f.axis)  // from a to b
+                         ? under_cap_->carried_water(face, flux.low_area[f.b][f.axis], dt)
+                         : carried(flux.low_area[f.b][f.axis], flux.low_flux[f.b][f.axis]);
     carried_[f.a] -= w;
     carried_[f.b] += w;
     if (prescribed_[f.a] != prescribed_[f.b]) balance_.injected += prescribed_[f.a] ? w : -w;

@@ -5,11 +5,13 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/geometry/Domain.hpp"
 #include "core/geometry/ParticleArrays.hpp"
 #include "core/water/CellGrid.hpp"
+#include "core/water/SpecimenUnderCap.hpp"
 #include "core/water/WaterGeometrySweep.hpp"
 
 namespace liqdem {
@@ -90,6 +92,12 @@ class PoreWaterGrid {
   // along, so the sealed side loses the cap's whole volume, solid and pores, as under a real cap.
   // index in [1, n - 1]; clear_seals() opens them all again.
   void seal_faces(int axis, int index);
+  // A rigid cap over the z plane `plane`, which it seals: the grains not flagged in `in_cap` (one
+  // flag per particle of the last reset_pore_volume/advance) stay in the specimen below, and the
+  // cap moves the water under the whole plane as a piston (SpecimenUnderCap; CapPressure is the
+  // matching force). Takes the current pore volumes as PV(t-1) with them so held.
+  void hold_specimen_under_cap(int plane, std::vector<char> in_cap);
+  // Opens every sealed plane and lets a held specimen's grains go (same PV(t-1) rule).
   void clear_seals();
   // Sources. An inflow rate [m^3/s] of water entering the cell (negative withdraws); a prescribed
   // excess pressure holds the cell at P and supplies whatever flows to its neighbours.
@@ -150,6 +158,7 @@ class PoreWaterGrid {
   struct ImplicitSolver;
 
   void rebuild_topology();
+  void sweep(const ParticleArrays& particles, double dt, bool with_flux);  // geometry_, a held specimen folded in
   void compute_pore_volume();  // from geometry_
   void compute_carried_water(double dt);
   void explicit_step(const std::vector<double>& old_pore, double dt);
@@ -169,6 +178,7 @@ class PoreWaterGrid {
   int threads_ = 1;
   bool drained_[6] = {false, false, false, false, false, false};
   std::vector<char> sealed_[3];  // per axis, per face plane 0..n: 1 if sealed
+  std::optional<SpecimenUnderCap> under_cap_;
   bool have_pore_volume_ = false;
 
   std::vector<double> pressure_, pore_, inflow_;
