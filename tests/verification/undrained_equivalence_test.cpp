@@ -1,0 +1,68 @@
+// Label `verification` (CI skips it; 11 minutes wall measured at a load of 6, one thread).
+// With water far stiffer than the skeleton (Skempton's B near 1) an undrained specimen keeps its
+// volume, so undrained shear is a constant-volume test: the pore pressure takes up what the
+// skeleton sheds. The README's strip (examples/torsion_quick.json), packed dry once, is sheared
+// both ways between the y walls for three strain cycles.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/output/ResultReader.hpp"
+#include "core/scene/CaseRun.hpp"
+#include "../support/TorsionCycles.hpp"
+
+namespace liqdem {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Measured (one thread): ru peaks 0.651, 0.866, 0.994 at constant volume against 0.667, 0.881,
+// 1.004 undrained (B 0.99); shear-stress amplitudes 6.06, 4.07, 2.46 kPa against 6.35, 3.49,
+// 2.36 kPa. The tolerances, 0.05 on ru and 20 % on the amplitude, allow for B < 1 and for the
+// water's drag on the consolidation, and still fail a specimen that drains through its cap
+// (that bug gave 0.08 against 0.62 in the first cycle, on the wet-packed strip).
+TEST(UndrainedEquivalence, UndrainedShearWithStiffWaterIsAConstantVolumeTest) {
+  const fs::path dir = fs::temp_directory_path() / "liqdem_undrained_equivalence";
+  fs::create_directories(dir);
+  std::ifstream in(fs::path(LIQDEM_SOURCE_DIR) / "examples" / "torsion_quick.json");
+  const nlohmann::json example = nlohmann::json::parse(in);
+  nlohmann::json pack = example;
+  pack["scene"]["domain"]["cell_size"] = 0.005;
+  pack["stages"] = nlohmann::json::array({example["stages"][0]});
+  RunOptions o;
+  o.threads = 1;
+  o.result_file = dir / "pack.h5";
+  run_case(pack, o);
+
+  const int cycles = 3;
+  nlohmann::json c = pack;
+  c["scene"]["particles"] = {{"density", example["scene"]["particles"]["density"]}};
+  c["start_from"] = {{"result", o.result_file.string()}};
+  c["stages"] = nlohmann::json::array({example["stages"][1]});
+  c["stages"][0]["control"]["cycles"] = cycles;
+  o.result_file = dir / "constant_volume.h5";
+  run_case(c, o);
+  const fs::path constant_volume = o.result_file;
+  c["scene"]["water"] = {{"bulk_modulus", 2.2e8}, {"permeability", 1e-7}, {"drained_faces", nlohmann::json::array()}};
+  c["stages"][0]["drainage"] = "undrained";
+  c["stages"][0]["sides"] = "walls";
+  c["stages"][0]["water"] = {{"permeability", 1e-3}};
+  o.result_file = dir / "undrained.h5";
+  run_case(c, o);
+
+  EXPECT_GT(std::get<double>(ResultReader(o.result_file).diagnostics().at("shear/skempton_B")), 0.98);
+  const double f = example["stages"][1]["control"]["frequency"];
+  const auto dry = test_support::torsion_cycles(constant_volume, f, cycles, "constant volume");
+  const auto wet = test_support::torsion_cycles(o.result_file, f, cycles, "undrained");
+  for (int n = 0; n < cycles; ++n) {
+    EXPECT_NEAR(wet.cycles[n].peak_ru, dry.cycles[n].peak_ru, 0.05) << "cycle " << n + 1;
+    EXPECT_NEAR(wet.cycles[n].tau_amplitude, dry.cycles[n].tau_amplitude, 0.2 * dry.cycles[n].tau_amplitude)
+        << "cycle " << n + 1;
+  }
+  EXPECT_TRUE(wet.liquefied);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace liqdem
