@@ -41,13 +41,16 @@ void PoreWaterCoupling::add_forces(StepContext& ctx) {
 
 namespace {
 
-// Where x lies along one axis: the cell i containing it with the fraction w across it (for the
-// face gradients), and the two cell centres bracketing it with weights (for the transverse
-// interpolation). Clamped inside the grid, wrapped on a periodic axis.
+// The two axes across d, in the order the interpolation sums them.
+constexpr int kAcross[3][2] = {{1, 2}, {2, 0}, {0, 1}};
+
+// Where x lies along one axis: the cell holding it with the fraction across it (for the face
+// gradients, clamped inside the grid), and the ghost-padded index of the cell centre below it
+// with the weights of that centre and the next (for the transverse interpolation).
 struct AxisPosition {
   int cell;
   double across;
-  int centre[2];
+  int centre;
   double weight[2];
 };
 
@@ -59,14 +62,11 @@ inline AxisPosition axis_position(const CellGrid& grid, int axis, double x) {
   a.across = u - a.cell;
   const int below = detail::floor_to_int(u - 0.5);
   const double t = u - 0.5 - below;
-  a.centre[0] = below;
-  a.centre[1] = below + 1;
   a.weight[0] = 1.0 - t;
   a.weight[1] = t;
   if (grid.is_periodic(axis)) {
     a.cell = detail::wrap_index(a.cell, n);
-    a.centre[0] = detail::wrap_index(a.centre[0], n);
-    a.centre[1] = detail::wrap_index(a.centre[1], n);
+    a.centre = detail::wrap_index(below, n) + 1;
     return a;
   }
   if (a.cell < 0) {
@@ -76,8 +76,7 @@ inline AxisPosition axis_position(const CellGrid& grid, int axis, double x) {
     a.cell = n - 1;
     a.across = 1.0;
   }
-  a.centre[0] = std::clamp(a.centre[0], 0, n - 1);
-  a.centre[1] = std::clamp(a.centre[1], 0, n - 1);
+  a.centre = std::clamp(below, -1, n - 1) + 1;
   return a;
 }
 
@@ -86,21 +85,30 @@ inline AxisPosition axis_position(const CellGrid& grid, int axis, double x) {
 void PoreWaterCoupling::stagger_face_gradients() {
   const CellGrid& grid = grid_.cells();
   for (int d = 0; d < 3; ++d) {
-    int planes[3] = {grid.n[0], grid.n[1], grid.n[2]};
-    if (!grid.is_periodic(d)) ++planes[d];
-    stride_[d][0] = 1;
-    stride_[d][1] = static_cast<std::size_t>(planes[0]);
-    stride_[d][2] = static_cast<std::size_t>(planes[0]) * planes[1];
+    const int e1 = kAcross[d][0], e2 = kAcross[d][1];
+    const int planes = grid.n[d] + 1, across1 = grid.n[e1] + 2, across2 = grid.n[e2] + 2;
+    across_stride_[d][0] = static_cast<std::size_t>(planes);
+    across_stride_[d][1] = static_cast<std::size_t>(planes) * across1;
     std::vector<double>& f = face_gradient_[d];
-    f.resize(stride_[d][2] * planes[2]);
-    for (int k = 0; k < planes[2]; ++k)
-      for (int j = 0; j < planes[1]; ++j)
-        for (int i = 0; i < planes[0]; ++i) {
-          int ijk[3] = {i, j, k};
-          const bool high = ijk[d] == grid.n[d];  // the grid's high boundary plane: the last cell's high face
-          if (high) --ijk[d];
+    f.resize(across_stride_[d][1] * across2);
+    // A padded centre index along an axis across: the ghost layers repeat the edge centre, or
+    // wrap on a periodic axis.
+    const auto centre = [&](int axis, int padded) {
+      const int n = grid.n[axis];
+      return grid.is_periodic(axis) ? detail::wrap_index(padded - 1, n) : std::clamp(padded - 1, 0, n - 1);
+    };
+    for (int k = 0; k < across2; ++k)
+      for (int j = 0; j < across1; ++j)
+        for (int m = 0; m < planes; ++m) {
+          int ijk[3];
+          ijk[e1] = centre(e1, j);
+          ijk[e2] = centre(e2, k);
+          // Plane n_d: the grid's high boundary, the last cell's high face; on a periodic axis
+          // plane 0 again.
+          const bool high = m == grid.n[d] && !grid.is_periodic(d);
+          ijk[d] = m == grid.n[d] ? (high ? m - 1 : 0) : m;
           const std::size_t c = grid.index(ijk[0], ijk[1], ijk[2]);
-          f[i + stride_[d][1] * j + stride_[d][2] * k] = high ? high_[c][d] : low_[c][d];
+          f[m + across_stride_[d][0] * j + across_stride_[d][1] * k] = high ? high_[c][d] : low_[c][d];
         }
   }
 }
@@ -110,20 +118,16 @@ Vec3 PoreWaterCoupling::gradient_at(const Vec3& x) const {
   const AxisPosition pos[3] = {axis_position(grid, 0, x.x()), axis_position(grid, 1, x.y()), axis_position(grid, 2, x.z())};
   Vec3 g;
   for (int d = 0; d < 3; ++d) {
-    const int e1 = d == 2 ? 0 : d + 1, e2 = d == 0 ? 2 : d - 1;
-    const std::size_t* stride = stride_[d];
-    const double* f = face_gradient_[d].data();
+    const AxisPosition& a1 = pos[kAcross[d][0]];
+    const AxisPosition& a2 = pos[kAcross[d][1]];
+    const std::size_t s1 = across_stride_[d][0], s2 = across_stride_[d][1];
+    const double* f = face_gradient_[d].data() + pos[d].cell + s1 * a1.centre + s2 * a2.centre;
     const double w = pos[d].across;
-    // The cell's high face is the next plane (on a periodic axis the last one wraps to plane 0).
-    const int next = grid.is_periodic(d) && pos[d].cell == grid.n[d] - 1 ? 0 : pos[d].cell + 1;
-    const std::size_t low_plane = pos[d].cell * stride[d], high_plane = next * stride[d];
-    const std::size_t along1[2] = {pos[e1].centre[0] * stride[e1], pos[e1].centre[1] * stride[e1]};
-    const std::size_t along2[2] = {pos[e2].centre[0] * stride[e2], pos[e2].centre[1] * stride[e2]};
     double sum = 0.0;
     for (int p = 0; p < 2; ++p)
       for (int q = 0; q < 2; ++q) {
-        const std::size_t across = along1[p] + along2[q];
-        sum += pos[e1].weight[p] * pos[e2].weight[q] * ((1.0 - w) * f[low_plane + across] + w * f[high_plane + across]);
+        const double* face = f + s1 * p + s2 * q;  // its low face; the high face is the next plane
+        sum += a1.weight[p] * a2.weight[q] * ((1.0 - w) * face[0] + w * face[1]);
       }
     g[d] = sum;
   }

@@ -47,13 +47,15 @@ class PoreWaterCoupling : public StepModel {
   // cell holding x, bilinear across d between cell centres. Continuous, exact for a linear P,
   // and, unlike a cell-centred central difference, not blind to odd-even pressure modes.
   Vec3 gradient_at(const Vec3& x) const;
-  // The face gradients of component d on its own staggered grid: face planes along d (n_d + 1,
-  // or n_d on a periodic axis) by cells across, x fastest, so one lookup serves both faces.
+  // The face gradients of component d on its own staggered grid, laid out so that gradient_at
+  // needs no clamp or wrap: face planes along d fastest (n_d + 1, the last a copy of plane 0 on a
+  // periodic axis), then the cell centres across, with one ghost layer on each side (a copy of
+  // the edge centre, or the centre across a periodic axis).
   void stagger_face_gradients();
 
   std::vector<Vec3> low_, high_;  // scratch: face pressure gradients per cell
   std::vector<double> face_gradient_[3];
-  std::size_t stride_[3][3] = {};  // stride_[d][a]: step along axis a in face_gradient_[d]
+  std::size_t across_stride_[3][2] = {};  // component d: step in face_gradient_[d] to the next centre along e1, e2
   std::vector<double> factor_;    // scratch: seepage factor per cell
 };
 

@@ -15,60 +15,76 @@ void for_each_face_section(const CellGrid& grid, const Vec3& centre, double r, S
     lo = std::max(lo, 0);
     hi = std::min(hi, grid.n[axis] - 1);
   };
+  // One plane m of axis d strictly inside the sphere: its disc's part in each face square.
+  const auto plane = [&](int d, int m) {
+    const int e1 = d == 2 ? 0 : d + 1, e2 = d == 0 ? 2 : d - 1;
+    const double t = grid.lo[d] + m * grid.h - centre[d];
+    const double rho2 = r * r - t * t;
+    if (rho2 <= 0.0) return;
+    const double rho = std::sqrt(rho2);
+    // Squares of the plane the disc covers, along e1 and e2.
+    int lo1 = detail::floor_to_int((centre[e1] - rho - grid.lo[e1]) * grid.inv_h);
+    int hi1 = detail::floor_to_int((centre[e1] + rho - grid.lo[e1]) * grid.inv_h);
+    int lo2 = detail::floor_to_int((centre[e2] - rho - grid.lo[e2]) * grid.inv_h);
+    int hi2 = detail::floor_to_int((centre[e2] + rho - grid.lo[e2]) * grid.inv_h);
+    // Most discs lie inside one square: their whole area, no quadrant terms. Most others are
+    // cut by one line: the segment beyond it, rho^2 acos(s / rho) - s sqrt(rho^2 - s^2), s = |t|.
+    const bool one_square = lo1 == hi1 && lo2 == hi2;
+    const bool one_line = (hi1 - lo1) + (hi2 - lo2) == 1;
+    const int line_axis = hi1 > lo1 ? e1 : e2, line = hi1 > lo1 ? hi1 : hi2;
+    double above_line = 0.0;  // the disc's area on the high side of that line
+    if (one_line) {
+      const double s = grid.lo[line_axis] + line * grid.h - centre[line_axis];
+      const double a = std::abs(s), q = std::sqrt(std::max(0.0, rho2 - a * a));
+      const double beyond = rho2 * std::atan2(q, a) - a * q;
+      above_line = s >= 0.0 ? beyond : std::numbers::pi * rho2 - beyond;
+    }
+    wrap_or_clamp(e1, lo1, hi1);
+    wrap_or_clamp(e2, lo2, hi2);
+    const bool high_boundary = !grid.is_periodic(d) && m == grid.n[d];
+    int ijk[3];
+    ijk[d] = grid.is_periodic(d) ? detail::wrap_index(m, grid.n[d]) : (high_boundary ? m - 1 : m);
+    for (int j = lo2; j <= hi2; ++j)
+      for (int i = lo1; i <= hi1; ++i) {
+        double area = std::numbers::pi * rho2;
+        if (one_line) {
+          const bool high_side = (line_axis == e1 ? i : j) == line;
+          area = high_side ? above_line : area - above_line;
+        } else if (!one_square) {
+          const double a0 = grid.lo[e1] + i * grid.h - centre[e1], a1 = a0 + grid.h;
+          const double b0 = grid.lo[e2] + j * grid.h - centre[e2], b1 = b0 + grid.h;
+          area = disc_quadrant_area(rho, a0, b0) - disc_quadrant_area(rho, a1, b0) - disc_quadrant_area(rho, a0, b1) +
+                 disc_quadrant_area(rho, a1, b1);
+        }
+        ijk[e1] = grid.is_periodic(e1) ? detail::wrap_index(i, grid.n[e1]) : i;
+        ijk[e2] = grid.is_periodic(e2) ? detail::wrap_index(j, grid.n[e2]) : j;
+        section(d, grid.index(ijk[0], ijk[1], ijk[2]), high_boundary, area);
+      }
+  };
+  // The planes strictly inside the sphere per axis. Whether an axis has one is close to a coin
+  // toss, so the usual case (at most one per axis) is listed without branching, then visited.
+  int first[3], last[3], listed = 0, plane_axis[3], plane_index[3];
+  bool at_most_one = true;
   for (int d = 0; d < 3; ++d) {
     const double u = (centre[d] - grid.lo[d]) * grid.inv_h;
-    int first = detail::floor_to_int(u - r * grid.inv_h) + 1;  // planes strictly inside the sphere
-    int last = detail::floor_to_int(u + r * grid.inv_h);
+    first[d] = detail::floor_to_int(u - r * grid.inv_h) + 1;
+    last[d] = detail::floor_to_int(u + r * grid.inv_h);
     if (!grid.is_periodic(d)) {
-      first = std::max(first, 0);
-      last = std::min(last, grid.n[d]);
+      first[d] = std::max(first[d], 0);
+      last[d] = std::min(last[d], grid.n[d]);
     }
-    const int e1 = (d + 1) % 3, e2 = (d + 2) % 3;
-    for (int m = first; m <= last; ++m) {
-      const double t = grid.lo[d] + m * grid.h - centre[d];
-      const double rho2 = r * r - t * t;
-      if (rho2 <= 0.0) continue;
-      const double rho = std::sqrt(rho2);
-      // Squares of the plane the disc covers, along e1 and e2.
-      int lo1 = detail::floor_to_int((centre[e1] - rho - grid.lo[e1]) * grid.inv_h);
-      int hi1 = detail::floor_to_int((centre[e1] + rho - grid.lo[e1]) * grid.inv_h);
-      int lo2 = detail::floor_to_int((centre[e2] - rho - grid.lo[e2]) * grid.inv_h);
-      int hi2 = detail::floor_to_int((centre[e2] + rho - grid.lo[e2]) * grid.inv_h);
-      // Most discs lie inside one square: their whole area, no quadrant terms. Most others are
-      // cut by one line: the segment beyond it, rho^2 acos(s / rho) - s sqrt(rho^2 - s^2), s = |t|.
-      const bool one_square = lo1 == hi1 && lo2 == hi2;
-      const bool one_line = (hi1 - lo1) + (hi2 - lo2) == 1;
-      const int line_axis = hi1 > lo1 ? e1 : e2, line = hi1 > lo1 ? hi1 : hi2;
-      double above_line = 0.0;  // the disc's area on the high side of that line
-      if (one_line) {
-        const double s = grid.lo[line_axis] + line * grid.h - centre[line_axis];
-        const double a = std::abs(s), q = std::sqrt(std::max(0.0, rho2 - a * a));
-        const double beyond = rho2 * std::atan2(q, a) - a * q;
-        above_line = s >= 0.0 ? beyond : std::numbers::pi * rho2 - beyond;
-      }
-      wrap_or_clamp(e1, lo1, hi1);
-      wrap_or_clamp(e2, lo2, hi2);
-      const bool high_boundary = !grid.is_periodic(d) && m == grid.n[d];
-      int ijk[3];
-      ijk[d] = grid.is_periodic(d) ? detail::wrap_index(m, grid.n[d]) : (high_boundary ? m - 1 : m);
-      for (int j = lo2; j <= hi2; ++j)
-        for (int i = lo1; i <= hi1; ++i) {
-          double area = std::numbers::pi * rho2;
-          if (one_line) {
-            const bool high_side = (line_axis == e1 ? i : j) == line;
-            area = high_side ? above_line : area - above_line;
-          } else if (!one_square) {
-            const double a0 = grid.lo[e1] + i * grid.h - centre[e1], a1 = a0 + grid.h;
-            const double b0 = grid.lo[e2] + j * grid.h - centre[e2], b1 = b0 + grid.h;
-            area = disc_quadrant_area(rho, a0, b0) - disc_quadrant_area(rho, a1, b0) - disc_quadrant_area(rho, a0, b1) +
-                   disc_quadrant_area(rho, a1, b1);
-          }
-          ijk[e1] = grid.is_periodic(e1) ? detail::wrap_index(i, grid.n[e1]) : i;
-          ijk[e2] = grid.is_periodic(e2) ? detail::wrap_index(j, grid.n[e2]) : j;
-          section(d, grid.index(ijk[0], ijk[1], ijk[2]), high_boundary, area);
-        }
-    }
+    const int count = std::max(last[d] - first[d] + 1, 0);
+    at_most_one = at_most_one && count <= 1;
+    plane_axis[std::min(listed, 2)] = d;
+    plane_index[std::min(listed, 2)] = first[d];
+    listed += std::min(count, 1);
   }
+  if (at_most_one) {
+    for (int k = 0; k < listed; ++k) plane(plane_axis[k], plane_index[k]);
+    return;
+  }
+  for (int d = 0; d < 3; ++d)
+    for (int m = first[d]; m <= last[d]; ++m) plane(d, m);
 }
 
 }  // namespace liqdem

@@ -141,18 +141,13 @@ void for_each_cell_share(const CellGrid& grid, const Vec3& centre, double r, Sha
   const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const auto cell = [&](int i, int j, int k) { return grid.index(detail::wrap_index(i, grid.n[0]), j, k); };
 
-  std::size_t home;
-  if (detail::lies_inside_one_cell(grid, centre, r, Vec3::Zero(), home)) {
-    share(home, volume);
-    return;
-  }
-
   int first[3], last[3];
   for (int d = 0; d < 3; ++d)
     if (!detail::axis_span(grid, d, centre[d], r, first[d], last[d])) return;
 
   // Fast paths: no plane cuts the sphere, exactly one does (a cap on either side), or two
-  // interior planes of different axes do (an edge).
+  // interior planes of different axes do (an edge). Which planes cut is close to a coin toss per
+  // axis, so the bookkeeping below selects rather than branches.
   int planes = 0, cut_axis = 0, edges = 0, edge_axis[2] = {0, 0};
   double cut_offset = 0.0, edge_offset[2] = {0.0, 0.0};
   bool keep_above = true;  // for a grid face cutting the sphere: which side is inside the grid
@@ -160,23 +155,23 @@ void for_each_cell_share(const CellGrid& grid, const Vec3& centre, double r, Sha
     const double below = grid.lo[d] + first[d] * grid.h - centre[d];
     const double above = grid.lo[d] + (last[d] + 1) * grid.h - centre[d];
     const int inner = last[d] - first[d];
-    planes += inner + (below > -r) + (above < r);
-    if (inner == 1 && edges < 2) {
-      edge_axis[edges] = d;
-      edge_offset[edges++] = below + grid.h;
-    }
-    if (inner == 1) { cut_axis = d; cut_offset = below + grid.h; }
-    else if (below > -r) { cut_axis = d; cut_offset = below; keep_above = true; }
-    else if (above < r) { cut_axis = d; cut_offset = above; keep_above = false; }
+    const bool low = below > -r, high = above < r, one_inner = inner == 1;
+    planes += inner + low + high;
+    const int slot = std::min(edges, 1);
+    edge_axis[slot] = one_inner ? d : edge_axis[slot];
+    edge_offset[slot] = one_inner ? below + grid.h : edge_offset[slot];
+    edges += one_inner;
+    const bool cut = one_inner || low || high;
+    cut_axis = cut ? d : cut_axis;
+    cut_offset = one_inner ? below + grid.h : (low ? below : (high ? above : cut_offset));
+    keep_above = one_inner ? keep_above : (low || (!high && keep_above));
   }
   if (planes == 0) {
     share(cell(first[0], first[1], first[2]), volume);
     return;
   }
   if (planes == 1) {
-    const double t = std::abs(cut_offset);
-    const double cap = std::numbers::pi / 3.0 * (r - t) * (r - t) * (2.0 * r + t);  // beyond |t|
-    const double beyond = cut_offset >= 0.0 ? cap : volume - cap;                 // above the plane
+    const double beyond = detail::cap_above(r, cut_offset, volume);  // above the plane
     if (last[cut_axis] == first[cut_axis]) {  // a grid face: the other part is outside the grid
       share(cell(first[0], first[1], first[2]), keep_above ? beyond : volume - beyond);
       return;
@@ -208,7 +203,8 @@ void for_each_cell_share(const CellGrid& grid, const Vec3& centre, double r, Sha
   thread_local detail::AxisCuts cuts[3];
   for (int d = 0; d < 3; ++d) detail::axis_cuts(grid, d, centre[d], r, first[d], last[d], cuts[d]);
 
-  // Leaves: sphere_corner_volume at |offset| (or free) per axis, each evaluated once.
+  // Leaves: sphere_corner_volume at |offset| (or free) per axis, each evaluated once. With two
+  // or three axes free a leaf is a cap beyond one plane or the whole sphere: closed forms.
   thread_local std::vector<double> leaves;
   thread_local std::vector<double> upper;
   const int lx = cuts[0].count + 2, ly = cuts[1].count + 2, lz = cuts[2].count + 2;
@@ -219,8 +215,16 @@ void for_each_cell_share(const CellGrid& grid, const Vec3& centre, double r, Sha
       const double a = i == 0 ? 0.0 : std::abs(cuts[0].offset[i - 1]);
       const double b = j == 0 ? 0.0 : std::abs(cuts[1].offset[j - 1]);
       const double c = k == 0 ? 0.0 : std::abs(cuts[2].offset[k - 1]);
-      const double mirror = (i == 0 ? 2.0 : 1.0) * (j == 0 ? 2.0 : 1.0) * (k == 0 ? 2.0 : 1.0);
-      v = mirror * detail::sphere_corner_volume(r, a, b, c);
+      const int free_axes = (i == 0) + (j == 0) + (k == 0);
+      if (free_axes == 3) {
+        v = volume;
+      } else if (free_axes == 2) {
+        const double t = a + b + c;  // the one cutting offset
+        v = t >= r ? 0.0 : detail::cap_above(r, t, volume);
+      } else {
+        const double mirror = (i == 0 ? 2.0 : 1.0) * (j == 0 ? 2.0 : 1.0) * (k == 0 ? 2.0 : 1.0);
+        v = mirror * detail::sphere_corner_volume(r, a, b, c);
+      }
     }
     return v;
   };
