@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 #include "core/water/SolidVolumeInCell.hpp"
 
@@ -15,9 +16,10 @@ void for_each_face_section(const CellGrid& grid, const Vec3& centre, double r, S
     lo = std::max(lo, 0);
     hi = std::min(hi, grid.n[axis] - 1);
   };
-  // One plane m of axis d strictly inside the sphere: its disc's part in each face square.
-  const auto plane = [&](int d, int m) {
-    const int e1 = d == 2 ? 0 : d + 1, e2 = d == 0 ? 2 : d - 1;
+  // One plane m of axis d strictly inside the sphere: its disc's part in each face square. The
+  // axis is a compile-time constant, so indexing by it and its periodicity cost nothing.
+  const auto plane = [&]<int d>(std::integral_constant<int, d>, int m) {
+    constexpr int e1 = d == 2 ? 0 : d + 1, e2 = d == 0 ? 2 : d - 1;
     const double t = grid.lo[d] + m * grid.h - centre[d];
     const double rho2 = r * r - t * t;
     if (rho2 <= 0.0) return;
@@ -61,30 +63,20 @@ void for_each_face_section(const CellGrid& grid, const Vec3& centre, double r, S
         section(d, grid.index(ijk[0], ijk[1], ijk[2]), high_boundary, area);
       }
   };
-  // The planes strictly inside the sphere per axis. Whether an axis has one is close to a coin
-  // toss, so the usual case (at most one per axis) is listed without branching, then visited.
-  int first[3], last[3], listed = 0, plane_axis[3], plane_index[3];
-  bool at_most_one = true;
-  for (int d = 0; d < 3; ++d) {
+  // The planes strictly inside the sphere, axis by axis.
+  const auto planes_of = [&]<int d>(std::integral_constant<int, d> axis) {
     const double u = (centre[d] - grid.lo[d]) * grid.inv_h;
-    first[d] = detail::floor_to_int(u - r * grid.inv_h) + 1;
-    last[d] = detail::floor_to_int(u + r * grid.inv_h);
+    int first = detail::floor_to_int(u - r * grid.inv_h) + 1;
+    int last = detail::floor_to_int(u + r * grid.inv_h);
     if (!grid.is_periodic(d)) {
-      first[d] = std::max(first[d], 0);
-      last[d] = std::min(last[d], grid.n[d]);
+      first = std::max(first, 0);
+      last = std::min(last, grid.n[d]);
     }
-    const int count = std::max(last[d] - first[d] + 1, 0);
-    at_most_one = at_most_one && count <= 1;
-    plane_axis[std::min(listed, 2)] = d;
-    plane_index[std::min(listed, 2)] = first[d];
-    listed += std::min(count, 1);
-  }
-  if (at_most_one) {
-    for (int k = 0; k < listed; ++k) plane(plane_axis[k], plane_index[k]);
-    return;
-  }
-  for (int d = 0; d < 3; ++d)
-    for (int m = first[d]; m <= last[d]; ++m) plane(d, m);
+    for (int m = first; m <= last; ++m) plane(axis, m);
+  };
+  planes_of(std::integral_constant<int, 0>{});
+  planes_of(std::integral_constant<int, 1>{});
+  planes_of(std::integral_constant<int, 2>{});
 }
 
 }  // namespace liqdem
