@@ -115,6 +115,7 @@ void Simulation::prepare() {
   angular_eval_.resize(n);
   group_eval_.resize(groups_.size());
   spill_.assign(loop_threads_, ThreadSpill{{}, {}, std::vector<Vec3>(walls_.size())});
+  range_max_d2_.assign(loop_threads_, 0.0);
   rebuild_neighbours();
   if (pending_history_) apply_history();
   prepared_ = true;
@@ -126,7 +127,7 @@ void Simulation::prepare() {
       particles_.force[i] = particles_.mass[i] * settings_.gravity;
       particles_.torque[i].setZero();
     }
-    add_contact_forces(0.0, false);
+    add_contact_forces(0.0);
     sum_group_forces();
     forces_current_ = true;
   }
@@ -197,17 +198,23 @@ void Simulation::advance_group_velocities(double a_dt, double time) {
   for (RigidGroup& g : groups_) g.velocity = advanced_velocity(g, a_dt, time);
 }
 
-void Simulation::kick_drift() {
+void Simulation::begin_step_bookkeeping() {
+  work_.begin_step(groups_, walls_);
+  advance_group_velocities(0.5 * dt_, time_ + 0.5 * dt_);
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    group_eval_[g] = advanced_velocity(groups_[g], 0.5 * dt_, time_ + dt_);
+  work_.mark_half_step(groups_);
+  time_ += dt_;
+  for (PlaneWall& w : walls_) w.point += dt_ * w.velocity;
+}
+
+double Simulation::kick_drift_range(int t) {
   const double dt = dt_, h = 0.5 * dt_;
-  advance_group_velocities(h, time_ + h);
-  for (std::size_t g = 0; g < groups_.size(); ++g) group_eval_[g] = advanced_velocity(groups_[g], h, time_ + dt);
   ParticleArrays& p = particles_;
   const std::vector<Vec3>& x0 = neighbours_.built_positions();
   const Vec3 g = settings_.gravity;
-  const std::size_t n = p.size();
   double max_d2 = 0;
-#pragma omp parallel for num_threads(loop_threads_) schedule(static) reduction(max : max_d2)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = thread_begin_[t]; i < thread_begin_[t + 1]; ++i) {
     const std::int32_t grp = p.group[i];
     if (grp < 0) {
       const Vec3 dv = h * p.inv_mass[i] * p.force[i];
@@ -227,9 +234,19 @@ void Simulation::kick_drift() {
     p.force[i] = p.mass[i] * g;
     p.torque[i].setZero();
   }
-  time_ += dt;
-  for (PlaneWall& w : walls_) w.point += dt * w.velocity;
-  if (neighbours_.displacement_exceeds_skin(max_d2)) rebuild_neighbours();
+  return max_d2;
+}
+
+bool Simulation::list_outlived() const {
+  return neighbours_.displacement_exceeds_skin(*std::max_element(range_max_d2_.begin(), range_max_d2_.end()));
+}
+
+void Simulation::kick_drift() {
+  begin_step_bookkeeping();
+#pragma omp parallel num_threads(loop_threads_) if (loop_threads_ > 1)
+  for (int t = omp_get_thread_num(); t < loop_threads_; t += omp_get_num_threads())
+    range_max_d2_[t] = kick_drift_range(t);
+  if (list_outlived()) rebuild_neighbours();
 }
 
 void Simulation::add_range_contact_forces(int t, double shear_dt) {
@@ -317,9 +334,27 @@ void Simulation::add_range_contact_forces(int t, double shear_dt) {
   }
 }
 
-void Simulation::add_contact_forces(double shear_dt, bool close_step) {
+void Simulation::add_spills(int t) {
   ParticleArrays& p = particles_;
-  const double h = 0.5 * dt_;
+  const std::size_t begin = thread_begin_[t], end = thread_begin_[t + 1];
+  for (int u = 0; u < t; ++u) {
+    const ThreadSpill& s = spill_[u];
+    const std::size_t from = thread_begin_[u + 1];
+    for (std::size_t i = std::max(begin, from); i < std::min(end, from + s.force.size()); ++i) {
+      p.force[i] += s.force[i - from];
+      p.torque[i] += s.torque[i - from];
+    }
+  }
+}
+
+void Simulation::sum_wall_forces() {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    walls_[w].force_on_wall.setZero();
+    for (const ThreadSpill& s : spill_) walls_[w].force_on_wall += s.wall_force[w];
+  }
+}
+
+void Simulation::add_contact_forces(double shear_dt) {
   // Should OpenMP grant fewer threads than ranges, a thread takes several: the results depend on
   // the ranges only.
 #pragma omp parallel num_threads(loop_threads_) if (loop_threads_ > 1)
@@ -327,23 +362,55 @@ void Simulation::add_contact_forces(double shear_dt, bool close_step) {
     const int first_range = omp_get_thread_num(), stride = omp_get_num_threads();
     for (int t = first_range; t < loop_threads_; t += stride) add_range_contact_forces(t, shear_dt);
 #pragma omp barrier
-    for (int t = first_range; t < loop_threads_; t += stride) {
-      const std::size_t begin = thread_begin_[t], end = thread_begin_[t + 1];
-      for (int u = 0; u < t; ++u) {
-        const ThreadSpill& s = spill_[u];
-        const std::size_t from = thread_begin_[u + 1];
-        for (std::size_t i = std::max(begin, from); i < std::min(end, from + s.force.size()); ++i) {
-          p.force[i] += s.force[i - from];
-          p.torque[i] += s.torque[i - from];
-        }
-      }
-      if (close_step)
-        for (std::size_t i = begin; i < end; ++i) close_kick(i, h);
-    }
+    for (int t = first_range; t < loop_threads_; t += stride) add_spills(t);
   }
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    walls_[w].force_on_wall.setZero();
-    for (const ThreadSpill& s : spill_) walls_[w].force_on_wall += s.wall_force[w];
+  sum_wall_forces();
+}
+
+void Simulation::run_contact_steps(long long steps) {
+  const double h = 0.5 * dt_;
+  long long done = 0;
+  bool drifted = false;  // the current step has drifted but has no forces yet (list rebuilt)
+  while (done < steps) {
+    const long long start = done;
+    const bool drift_first = !drifted;
+#pragma omp parallel num_threads(loop_threads_) if (loop_threads_ > 1)
+    {
+      const int first_range = omp_get_thread_num(), stride = omp_get_num_threads();
+      long long s = start;
+      bool drift = drift_first;
+      for (;;) {
+        if (drift) {
+#pragma omp masked
+          begin_step_bookkeeping();
+          for (int t = first_range; t < loop_threads_; t += stride) range_max_d2_[t] = kick_drift_range(t);
+#pragma omp barrier
+          // Every thread reads the same maxima, so all leave together.
+          if (list_outlived()) break;
+        }
+        drift = true;
+        for (int t = first_range; t < loop_threads_; t += stride) add_range_contact_forces(t, dt_);
+#pragma omp barrier
+        for (int t = first_range; t < loop_threads_; t += stride) {
+          add_spills(t);
+          for (std::size_t i = thread_begin_[t]; i < thread_begin_[t + 1]; ++i) close_kick(i, h);
+        }
+        // The spills read here are next written after the next step's drift barrier.
+#pragma omp masked
+        {
+          sum_wall_forces();
+          work_.end_step(groups_, walls_, dt_);
+          ++steps_;
+        }
+        if (++s == steps) break;
+      }
+#pragma omp masked
+      {
+        drifted = s < steps;
+        done = s;
+      }
+    }
+    if (drifted) rebuild_neighbours();
   }
 }
 
@@ -374,16 +441,17 @@ void Simulation::finish_kick() {
   for (std::size_t i = 0; i < n; ++i) close_kick(i, h);
 }
 
-void Simulation::step() {
+void Simulation::step() { run(1); }
+
+void Simulation::run(long long steps) {
   if (!prepared_) prepare();
-  work_.begin_step(groups_, walls_);
-  kick_drift();
-  work_.mark_half_step(groups_);
-  // With nothing else adding forces, the contact pass closes the step too: one parallel region
-  // for forces and kick instead of two.
-  const bool contacts_only = models_.empty() && groups_.empty();
-  add_contact_forces(dt_, contacts_only);
-  if (!contacts_only) {
+  if (models_.empty() && groups_.empty()) {
+    run_contact_steps(steps);
+    return;
+  }
+  for (long long s = 0; s < steps; ++s) {
+    kick_drift();
+    add_contact_forces(dt_);
     if (!models_.empty()) {
       work_.save_forces(particles_);
       StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
@@ -391,13 +459,9 @@ void Simulation::step() {
       work_.add_model_work(particles_, dt_);
     }
     finish_kick();
+    work_.end_step(groups_, walls_, dt_);
+    ++steps_;
   }
-  work_.end_step(groups_, walls_, dt_);
-  ++steps_;
-}
-
-void Simulation::run(long long steps) {
-  for (long long s = 0; s < steps; ++s) step();
 }
 
 ContactHistory Simulation::contact_history() const {

@@ -108,14 +108,26 @@ class Simulation {
 
  private:
   void prepare();
+  // Work meter, rigid groups' half kick, clock and wall motion at the start of a step.
+  void begin_step_bookkeeping();
+  // Half kick and drift of thread t's range; returns its largest squared displacement since the
+  // list was built.
+  double kick_drift_range(int t);
+  bool list_outlived() const;  // some range moved more than the list allows (range_max_d2_)
   void kick_drift();
   // Contact forces on the current state; the shear springs advance by shear_dt x tangential
-  // velocity. With close_step, each thread also applies the closing half kick to its particles
-  // (for steps where nothing else adds forces).
-  void add_contact_forces(double shear_dt, bool close_step);
+  // velocity.
+  void add_contact_forces(double shear_dt);
   // Pairs i < j and walls for the particles of thread t's range: forces within the range go to
   // the particles, reactions on later particles to the thread's spill.
   void add_range_contact_forces(int t, double shear_dt);
+  void add_spills(int t);  // earlier threads' reactions on thread t's range, in thread order
+  void sum_wall_forces();
+  // Steps with nothing but contacts (no models, no groups) in one parallel region: each thread
+  // kicks, drifts and pushes its own range, so a step costs two barriers instead of two regions'
+  // fork and join (which cost far more on a loaded machine). The region is left only to rebuild
+  // the neighbour list.
+  void run_contact_steps(long long steps);
   void close_kick(std::size_t i, double h);
 
   // Calls f(i, j, overlap, shear) for every touching pair and, with j == kWall, every particle
@@ -180,6 +192,7 @@ class Simulation {
     std::vector<Vec3> wall_force;
   };
   std::vector<ThreadSpill> spill_;
+  std::vector<double> range_max_d2_;  // per range: largest squared displacement since the build
   std::vector<Vec3> group_eval_;  // predicted end-of-step group velocities
   std::optional<ContactHistory> pending_history_;
   ExternalWorkMeter work_;

@@ -146,7 +146,7 @@ TEST(Assembly, SpheresTouchAcrossThePeriodicFace) {
 }
 
 // 13^3 = 2197 particles: enough that the step loops really run on two threads.
-std::vector<Vec3> settle_positions(int threads) {
+Simulation settling_gas(int threads) {
   const Vec3 lo(0, 0, 0), hi(0.024, 0.024, 0.03);
   SimulationSettings s;
   s.threads = threads;
@@ -154,6 +154,11 @@ std::vector<Vec3> settle_positions(int threads) {
   c.damping_ratio = 0.2;
   Simulation sim(Domain{lo, hi, true}, random_gas(13, lo, hi, 0.8e-3, 0.1, 11), c,
                  box_walls(lo, hi, false), s);
+  return sim;
+}
+
+std::vector<Vec3> settle_positions(int threads) {
+  Simulation sim = settling_gas(threads);
   sim.run(1000);
   EXPECT_EQ(sim.threads(), threads);
   return sim.particles().position;
@@ -161,6 +166,15 @@ std::vector<Vec3> settle_positions(int threads) {
 
 TEST(Assembly, RunsAreReproducibleBitForBitForAGivenThreadCount) {
   for (int threads : {1, 2}) EXPECT_EQ(settle_positions(threads), settle_positions(threads));
+}
+
+// run(n) keeps its threads in one parallel region between list rebuilds; step by step must give
+// the same bits, rebuilds included.
+TEST(Assembly, SteppingOneAtATimeEqualsOneRunBitForBit) {
+  Simulation stepped = settling_gas(2);
+  for (int s = 0; s < 1000; ++s) stepped.step();
+  EXPECT_GE(stepped.neighbours().builds(), 2u);  // the first build and at least one rebuild
+  EXPECT_EQ(stepped.particles().position, settle_positions(2));
 }
 
 TEST(Assembly, TimeStepAboveTheStableLimitIsRefusedNamingTheLimit) {
