@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,25 @@ Bed settled_bed(std::size_t n, const std::filesystem::path& cache_dir) {
   for (Vec3& v : bed.particles.velocity) v.setZero();
   std::filesystem::create_directories(cache_dir);
   save(bed, file);
+  return bed;
+}
+
+Bed tiled_bed(std::size_t n, int tiles, const std::filesystem::path& cache_dir) {
+  const std::size_t per_tile = n / (static_cast<std::size_t>(tiles) * tiles);
+  if (tiles < 1 || per_tile * tiles * tiles != n)
+    throw std::invalid_argument(std::to_string(n) + " particles do not divide into tiles^2 = " +
+                                std::to_string(tiles * tiles) + " copies");
+  const Bed tile = settled_bed(per_tile, cache_dir);
+  const Vec3 size = tile.domain.size();
+  Bed bed;
+  bed.domain = Domain{tile.domain.lo, tile.domain.lo + Vec3(tiles * size.x(), tiles * size.y(), size.z()), true};
+  // Grain p of every copy before grain p + 1: the bed keeps a deposited bed's bottom-up order,
+  // which the step's thread ranges rely on for short reaches.
+  for (std::size_t p = 0; p < tile.particles.size(); ++p)
+    for (int j = 0; j < tiles; ++j)
+      for (int i = 0; i < tiles; ++i)
+        bed.particles.add(tile.particles.position[p] + Vec3(i * size.x(), j * size.y(), 0), tile.particles.radius[p],
+                          kDensity);
   return bed;
 }
 

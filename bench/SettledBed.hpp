@@ -28,4 +28,10 @@ Simulation make_simulation(const Bed& bed, int threads);
 // settled_bed_<n>.bin so later runs time the same bed without depositing again.
 Bed settled_bed(std::size_t n, const std::filesystem::path& cache_dir);
 
+// tiles x tiles copies of the settled bed of n / tiles^2 grains side by side in x-y: the box of
+// the n-grain bed (Lx = Ly = 20 mm sqrt(n / 1000)) in minutes, where depositing 20,000 grains
+// takes hours on the shared two-core machine. The copies meet at the planes of the walls they lay
+// against, so no two grains overlap. Throws unless tiles^2 divides n.
+Bed tiled_bed(std::size_t n, int tiles, const std::filesystem::path& cache_dir);
+
 }  // namespace liqdem::bench

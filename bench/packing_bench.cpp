@@ -1,8 +1,8 @@
 // Gravity packing benchmark on the peers' reference case (../shared/peers): N log-normal spheres
 // (median 1 mm, sigma 0.25, clip [0.6, 1.6] mm, 2650 kg/m3) deposited in a box Lx = Ly =
 // 20 mm sqrt(N / 1000), periodic in x, walls in y, floor at z = 0; then timed steps on the
-// settled bed at 1 and 2 threads. With --peers it runs LAMMPS and LIGGGHTS on the same case and
-// prints the ratios.
+// settled bed at 1 and 2 threads (--tiles builds a large bed from copies of a small one). With
+// --peers it runs LAMMPS and LIGGGHTS on the same case and prints the ratios.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -71,11 +71,14 @@ int main(int argc, char** argv) {
   long long steps = 5000;
   std::string cache = "bench-cache";
   std::string peers_script;
+  int tiles = 1;
   app.add_option("--sizes", sizes, "particle counts")->delimiter(',');
   app.add_option("--threads", thread_counts, "thread counts to time; the speed-up is against the first")
       ->delimiter(',');
   app.add_option("--steps", steps, "timed steps per run")->check(CLI::PositiveNumber);
   app.add_option("--cache", cache, "folder for settled beds");
+  app.add_option("--tiles", tiles, "each bed is tiles x tiles copies of a settled bed of N / tiles^2 (bench/SettledBed.hpp)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--peers", peers_script, "run this peer script (bench/peers/run_peers.sh) too");
   CLI11_PARSE(app, argc, argv);
 
@@ -83,7 +86,7 @@ int main(int argc, char** argv) {
               "builds");
   std::map<std::size_t, std::map<int, double>> ours;
   for (std::size_t n : sizes) {
-    const Bed bed = settled_bed(n, cache);
+    const Bed bed = tiles == 1 ? settled_bed(n, cache) : tiled_bed(n, tiles, cache);
     for (int threads : thread_counts) {
       const Timing t = time_steps(bed, threads, steps);
       ours[n][threads] = t.psps;

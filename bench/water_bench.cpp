@@ -1,6 +1,6 @@
 // Pore-water benchmark (issue 3): the coupled step against the dry step on the same settled bed
 // (bench/SettledBed: periodic x, walls in y, floor; by default four copies of the 5,000-grain bed,
-// see tiled_bed), water cells of about five median diameters
+// see bench/SettledBed.hpp tiled_bed), water cells of about five median diameters
 // over the bed, for the explicit and the implicit water update. Prints particle-steps per second
 // and the coupled / dry cost ratios (goal: at most 1.3). All three run at the same step, the
 // coupled run's default (half its stable limit, which includes the water's added stiffness).
@@ -46,27 +46,6 @@ WaterSetup water_over(const Bed& bed, double cell_diameters, double Ew, double k
                     bed.domain.periodic_x};
   w.parameters = {Ew, k, 9810.0};
   return w;
-}
-
-// The settled bed of tiles x tiles copies of the packing bench's bed of n / tiles^2 grains side by
-// side in x-y: its box is that of the n-grain bed (Lx = Ly = 20 mm sqrt(n / 1000)). Depositing
-// 20,000 grains takes hours on the shared two-core machine; 5,000 take minutes (and are cached).
-// The copies meet at the planes of the walls they lay against, so no two grains overlap.
-Bed tiled_bed(std::size_t n, int tiles, const std::string& cache) {
-  const std::size_t per_tile = n / (static_cast<std::size_t>(tiles) * tiles);
-  if (per_tile * tiles * tiles != n)
-    throw std::invalid_argument("--particles " + std::to_string(n) + " is not divisible by tiles^2 = " +
-                                std::to_string(tiles * tiles));
-  const Bed tile = settled_bed(per_tile, cache);
-  const Vec3 size = tile.domain.size();
-  Bed bed;
-  bed.domain = Domain{tile.domain.lo, tile.domain.lo + Vec3(tiles * size.x(), tiles * size.y(), size.z()), true};
-  for (int j = 0; j < tiles; ++j)
-    for (int i = 0; i < tiles; ++i)
-      for (std::size_t p = 0; p < tile.particles.size(); ++p)
-        bed.particles.add(tile.particles.position[p] + Vec3(i * size.x(), j * size.y(), 0), tile.particles.radius[p],
-                          kDensity);
-  return bed;
 }
 
 enum class Run { Dry, Explicit, Implicit };
