@@ -19,23 +19,24 @@ void CapPressure::add_forces(StepContext& ctx) {
   if (!engaged_) return;
   const CellGrid& cells = grid_.cells();
   ParticleArrays& p = ctx.particles;
-  const auto below = [&](int i, int j) { return grid_.pressure(cells.index(i, j, plane_ - 1)); };
-  double total = 0;
-  if (grid_.transport() == WaterTransport::WithSkeleton) {
-    for (int j = 0; j < cells.n[1]; ++j)
-      for (int i = 0; i < cells.n[0]; ++i) total += below(i, j) * cells.h * cells.h;
-  } else {
-    const double z = cells.lo.z() + plane_ * cells.h;
-    for (std::uint32_t m : cap_members_) {
-      if (std::abs(p.position[m].z() - z) >= p.radius[m]) continue;
-      for_each_face_section(cells, p.position[m], p.radius[m], [&](int axis, std::size_t above, bool, double area) {
-        const auto f = cells.ijk(above);
-        if (axis == 2 && f[2] == plane_) total += below(f[0], f[1]) * area;
-      });
-    }
+  const double z = cells.lo.z() + plane_ * cells.h;
+  face_solid_.assign(cells.cell_count(), 0.0);
+  for (std::uint32_t i : cap_members_) {
+    if (std::abs(p.position[i].z() - z) >= p.radius[i]) continue;
+    for_each_face_section(cells, p.position[i], p.radius[i], [&](int axis, std::size_t above, bool, double area) {
+      const auto f = cells.ijk(above);
+      if (axis != 2 || f[2] != plane_) return;
+      face_solid_[above] += area;
+      p.force[i].z() += grid_.pressure(cells.index(f[0], f[1], plane_ - 1)) * area;
+    });
   }
-  const double share = total / static_cast<double>(cap_members_.size());
-  for (std::uint32_t m : cap_members_) p.force[m].z() += share;
+  if (grid_.transport() != WaterTransport::WithSkeleton) return;
+  double membrane = 0;
+  for (int j = 0; j < cells.n[1]; ++j)
+    for (int i = 0; i < cells.n[0]; ++i)
+      membrane += grid_.pressure(cells.index(i, j, plane_ - 1)) * (cells.h * cells.h - face_solid_[cells.index(i, j, plane_)]);
+  const double share = membrane / static_cast<double>(cap_members_.size());
+  for (std::uint32_t i : cap_members_) p.force[i].z() += share;
 }
 
 double CapPressure::added_stiffness(const ParticleArrays&) const {

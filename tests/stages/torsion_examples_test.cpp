@@ -4,9 +4,13 @@
 // Both run as shipped but for four cycles instead of six, on one thread: about a minute of CPU.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
+#include "core/output/ResultReader.hpp"
 #include "core/scene/CaseRun.hpp"
 #include "../support/TorsionCycles.hpp"
 

@@ -73,7 +73,6 @@ TEST(SpecimenUnderCap, TheSpecimenGrainCountsWhollyBelowThePlane) {
 // a few 1e-4 over the move).
 TEST(SpecimenUnderCap, TheSpecimenGrainTakesNoWaterAndFeelsNoCapForce) {
   const double dz = 0.1 * 0.002;
-  // The pressure rise in the cell below the moved grain, and that cell's pore volume before.
   auto rise = [dz](bool held, std::size_t moved) {
     PoreWaterGrid grid = closed_grid();
     ParticleArrays p = cap_and_specimen_grain();
@@ -88,17 +87,15 @@ TEST(SpecimenUnderCap, TheSpecimenGrainTakesNoWaterAndFeelsNoCapForce) {
     p.velocity[moved] = Vec3(0, 0, -dz / dt);
     p.position[moved].z() -= dz;
     grid.advance(p, dt);
-    return std::pair{grid.pressure(below), pore};
+    return std::tuple{grid.pressure(below), pore, std::move(grid)};
   };
-  const auto [cap_rise, pore] = rise(true, 0);
+  const auto [cap_rise, pore, unused] = rise(true, 0);
   EXPECT_NEAR(cap_rise, 2.2e8 * h * h * dz / pore, 1e-3 * cap_rise);
-  EXPECT_GT(rise(false, 1).first, 0.1 * cap_rise);
-  EXPECT_LT(std::abs(rise(true, 1).first), 1e-9 * cap_rise);
+  EXPECT_GT(std::get<0>(rise(false, 1)), 0.1 * cap_rise);
+  auto [specimen_rise, specimen_pore, grid] = rise(true, 1);
+  EXPECT_LT(std::abs(specimen_rise), 1e-9 * cap_rise);
 
-  PoreWaterGrid grid = closed_grid();
   ParticleArrays p = cap_and_specimen_grain();
-  grid.reset_pore_volume(p);
-  grid.hold_specimen_under_cap(1, {1, 0});
   for (std::size_t c = 0; c < grid.cells().cell_count(); ++c)
     if (grid.cells().ijk(c)[2] == 0) grid.set_pressure(c, 1000.0);
   CapPressure cap(grid, 1, {0});
