@@ -1,9 +1,11 @@
 // Pore-water benchmark (issue 3): the coupled step against the dry step on the same settled bed
 // (bench/SettledBed: periodic x, walls in y, floor; by default four copies of the 5,000-grain bed,
 // see bench/SettledBed.hpp tiled_bed), water cells of about five median diameters
-// over the bed, for the explicit and the implicit water update. Prints particle-steps per second
-// and the coupled / dry cost ratios (goal: at most 1.3). All three run at the same step, the
-// coupled run's default (half its stable limit, which includes the water's added stiffness).
+// over the bed, for the explicit and the implicit water update, each with the water updated every
+// step and at the default, automatic coupling interval (core/water/CouplingInterval.hpp). Prints
+// particle-steps per second and the coupled / dry cost ratios (goal: at most 1.3). All runs take
+// the same step, the coupled run's default (half its stable limit, which includes the water's
+// added stiffness).
 // Runs are interleaved and repeated; the best of each is kept (the machine is shared), by wall time
 // and by CPU time (which others' load hardly moves).
 #include <CLI/CLI.hpp>
@@ -48,14 +50,27 @@ WaterSetup water_over(const Bed& bed, double cell_diameters, double Ew, double k
   return w;
 }
 
-enum class Run { Dry, Explicit, Implicit };
+struct Run {
+  const char* name;
+  bool water;
+  WaterUpdate update;
+  int coupling_interval;  // 0: automatic
+};
+constexpr Run kRuns[] = {{"dry", false, WaterUpdate::Implicit, 0},
+                         {"explicit-every", true, WaterUpdate::Explicit, 1},
+                         {"implicit-every", true, WaterUpdate::Implicit, 1},
+                         {"explicit-auto", true, WaterUpdate::Explicit, 0},
+                         {"implicit-auto", true, WaterUpdate::Implicit, 0}};
+constexpr int kRunCount = sizeof(kRuns) / sizeof(kRuns[0]);
 
-Simulation make_run(const Bed& bed, const WaterSetup& w, Run run, int threads, double dt) {
+Simulation make_run(const Bed& bed, const WaterSetup& w, const Run& run, int threads, double dt) {
   Simulation sim = make_simulation(bed, threads);
-  if (run != Run::Dry) {
-    PoreWaterGrid grid(w.domain, w.cell, w.parameters, run == Run::Explicit ? WaterUpdate::Explicit : WaterUpdate::Implicit);
+  if (run.water) {
+    PoreWaterGrid grid(w.domain, w.cell, w.parameters, run.update);
     grid.set_drained(DomainFace::ZHigh);
-    sim.add_model(std::make_unique<PoreWaterCoupling>(std::move(grid)));
+    auto coupling = std::make_unique<PoreWaterCoupling>(std::move(grid));
+    coupling->set_coupling_interval(run.coupling_interval);
+    sim.add_model(std::move(coupling));
   }
   sim.set_time_step(dt);
   return sim;
@@ -101,36 +116,41 @@ int main(int argc, char** argv) {
   const Bed bed = tiles == 1 ? settled_bed(n, cache) : tiled_bed(n, tiles, cache);
   const WaterSetup w = water_over(bed, cell_diameters, Ew, k);
   double dt = 0;
-  int substeps = 0;
-  {
-    Simulation probe = make_run(bed, w, Run::Explicit, threads, 0.0);
+  int substeps = 0, interval[2] = {};  // explicit, implicit
+  for (int u = 0; u < 2; ++u) {
+    Simulation probe = make_run(bed, w, kRuns[3 + u], threads, 0.0);
     dt = probe.time_step();
     probe.step();
     probe.step();
-    substeps = dynamic_cast<PoreWaterCoupling&>(*probe.models().front()).grid().explicit_substeps(dt);
+    const auto& water = dynamic_cast<const PoreWaterCoupling&>(*probe.models().front());
+    interval[u] = water.coupling_interval();
+    if (u == 0) substeps = water.grid().explicit_substeps(dt);
+    if (u == 1)
+      std::printf("water's undrained mode omega_w dt = %.3f\n", water.undrained_frequency(probe.particles()) * dt);
   }
   PoreWaterGrid shape(w.domain, w.cell, w.parameters);
   const auto cells = shape.cells().n;
   std::printf("N=%zu, %d thread(s), cells %d x %d x %d of %.3g mm (%.2f median diameters), Ew %.3g Pa, k %.3g m/s\n",
               bed.particles.size(), threads, cells[0], cells[1], cells[2], 1e3 * w.cell, w.cell / kMedianDiameter, Ew,
               k);
-  std::printf("dt %.3g s for all runs (the coupled default; dry alone would take %.3g s); explicit sub-steps %d\n", dt,
-              kTimeStep, substeps);
+  std::printf("dt %.3g s for all runs (the coupled default; dry alone would take %.3g s); explicit sub-steps %d per DEM step\n",
+              dt, kTimeStep, substeps);
+  std::printf("automatic coupling interval: explicit %d, implicit %d DEM steps per water update\n", interval[0],
+              interval[1]);
 
-  const char* names[3] = {"dry", "coupled-explicit", "coupled-implicit"};
-  Rate best[3] = {};
+  Rate best[kRunCount] = {};
   for (int r = 0; r < repeats; ++r)
-    for (int run = 0; run < 3; ++run) {
-      Simulation sim = make_run(bed, w, static_cast<Run>(run), threads, dt);
+    for (int run = 0; run < kRunCount; ++run) {
+      Simulation sim = make_run(bed, w, kRuns[run], threads, dt);
       const Rate rate = particle_steps_per_second(sim, warm, steps);
       best[run].wall = std::max(best[run].wall, rate.wall);
       best[run].cpu = std::max(best[run].cpu, rate.cpu);
-      std::printf("  repeat %d %-17s %12.4e particle-steps/s, %12.4e per CPU second\n", r + 1, names[run], rate.wall,
-                  rate.cpu);
+      std::printf("  repeat %d %-15s %12.4e particle-steps/s, %12.4e per CPU second\n", r + 1, kRuns[run].name,
+                  rate.wall, rate.cpu);
     }
-  std::printf("\n%-17s %14s %14s %14s %14s\n", "run", "psps (best)", "cost / dry", "cpu-psps", "cpu cost / dry");
-  for (int run = 0; run < 3; ++run)
-    std::printf("%-17s %14.4e %14.3f %14.4e %14.3f\n", names[run], best[run].wall, best[0].wall / best[run].wall,
+  std::printf("\n%-15s %14s %14s %14s %14s\n", "run", "psps (best)", "cost / dry", "cpu-psps", "cpu cost / dry");
+  for (int run = 0; run < kRunCount; ++run)
+    std::printf("%-15s %14.4e %14.3f %14.4e %14.3f\n", kRuns[run].name, best[run].wall, best[0].wall / best[run].wall,
                 best[run].cpu, best[0].cpu / best[run].cpu);
   return 0;
 }

@@ -39,6 +39,19 @@ void ExternalWorkMeter::add_model_work(const ParticleArrays& p, double dt) {
     model_force_[i] = f;
     model_torque_[i] = t;
   }
+  model_forces_zero_ = false;
+  add(w);
+}
+
+void ExternalWorkMeter::add_idle_model_work(const ParticleArrays& p, double dt) {
+  if (model_forces_zero_) return;
+  double w = 0;
+  for (std::size_t i = 0; i < model_force_.size(); ++i) {
+    w += 0.5 * dt * (model_force_[i].dot(p.velocity[i]) + model_torque_[i].dot(p.angular_velocity[i]));
+    model_force_[i].setZero();
+    model_torque_[i].setZero();
+  }
+  model_forces_zero_ = true;
   add(w);
 }
 

@@ -22,6 +22,8 @@ class ExternalWorkMeter {
   // are still the half-step ones).
   void save_forces(const ParticleArrays& p);
   void add_model_work(const ParticleArrays& p, double dt);
+  // A step on which the models added nothing: only the previous step's model forces do work.
+  void add_idle_model_work(const ParticleArrays& p, double dt);
   // Step end (state n + 1): walls and groups.
   void end_step(const std::vector<RigidGroup>& groups, const std::vector<PlaneWall>& walls, double dt);
 
@@ -37,6 +39,7 @@ class ExternalWorkMeter {
   double total_ = 0, magnitude_ = 0;
   std::vector<Vec3> group_v0_, group_force0_, group_half_, wall_force0_;
   std::vector<Vec3> saved_force_, saved_torque_, model_force_, model_torque_;
+  bool model_forces_zero_ = true;  // model_force_ and model_torque_ hold only zeros
 };
 
 }  // namespace liqdem

@@ -453,10 +453,16 @@ void Simulation::run(long long steps) {
     kick_drift();
     add_contact_forces(dt_);
     if (!models_.empty()) {
-      work_.save_forces(particles_);
+      // The work meter copies every force around the models; a step on which none of them adds
+      // one (the water between its updates) needs no copy.
+      const bool acting = std::any_of(models_.begin(), models_.end(), [](const auto& m) { return m->adds_forces_this_step(); });
+      if (acting) work_.save_forces(particles_);
       StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
       for (auto& m : models_) m->add_forces(ctx);
-      work_.add_model_work(particles_, dt_);
+      if (acting)
+        work_.add_model_work(particles_, dt_);
+      else
+        work_.add_idle_model_work(particles_, dt_);
     }
     finish_kick();
     work_.end_step(groups_, walls_, dt_);

@@ -27,6 +27,10 @@ class StepModel {
   // Adds this model's forces (and torques) to ctx.particles.force / torque.
   virtual void add_forces(StepContext& ctx) = 0;
 
+  // False when the coming add_forces call will add no force or torque (it may still update the
+  // model's own state), so the step loop can skip the work meter's copies.
+  virtual bool adds_forces_this_step() const { return true; }
+
   // Largest stiffness [N/m] this model couples to any single particle, for the stable time step.
   virtual double added_stiffness(const ParticleArrays&) const { return 0.0; }
 };

@@ -125,6 +125,7 @@ std::optional<WaterSpec> stage_water(const CaseDescription& c, const StageSpec& 
   if (o.bulk_modulus) w.bulk_modulus = *o.bulk_modulus;
   if (o.permeability) w.permeability = *o.permeability;
   if (o.drained_faces) w.drained_faces = *o.drained_faces;
+  if (o.coupling_interval) w.coupling_interval = *o.coupling_interval;
   return w;
 }
 

@@ -78,6 +78,7 @@ struct WaterSpec {
   WaterUpdate update = WaterUpdate::Implicit;
   SeepageForce seepage_force = SeepageForce::Consistent;
   std::vector<DomainFace> drained_faces;  // P = 0 there; every other face is impermeable
+  int coupling_interval = 0;              // DEM steps per water update; 0: "auto" (CouplingInterval.hpp)
   std::vector<CellSource> sources;        // times from the start of the case's first stage
   std::vector<CellIndex> record_cells;    // cells of a stage's cell_series unless it lists its own
 };
@@ -127,6 +128,7 @@ struct StageWater {
   std::optional<double> bulk_modulus;
   std::optional<double> permeability;
   std::optional<std::vector<DomainFace>> drained_faces;
+  std::optional<int> coupling_interval;
 };
 
 enum class Series {

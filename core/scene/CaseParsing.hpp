@@ -44,6 +44,9 @@ std::optional<CellSource> parse_cell_source(const json& source, const std::strin
                                             bool domain_valid, double default_end,
                                             CaseErrors& errors);
 
+// A water block's "coupling_interval": "auto" (0) or DEM steps per water update, 1 to 1000.
+std::optional<int> parse_coupling_interval(case_json::ObjectReader& water);
+
 // Drained face names: known, each once, not a periodic x face.
 std::vector<DomainFace> parse_faces(const json& faces, const std::string& path, bool periodic_x,
                                     CaseErrors& errors);

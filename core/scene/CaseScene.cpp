@@ -309,6 +309,7 @@ std::optional<WaterSpec> parse_water(const json& v, const std::string& path, con
                         .value_or(SeepageForce::Consistent);
   if (const json* f = r.take("drained_faces"))
     w.drained_faces = parse_faces(*f, r.path_of("drained_faces"), d.box.periodic_x, errors);
+  w.coupling_interval = parse_coupling_interval(r).value_or(0);
   if (const json* s = r.take("sources"); s && expect_array(*s, r.path_of("sources"), errors)) {
     for (std::size_t i = 0; i < s->size(); ++i) {
       if (auto src =
@@ -418,6 +419,20 @@ void check_generation_fits(const SceneSpec& s, ParticleGeneration& g, const std:
 }
 
 }  // namespace
+
+std::optional<int> parse_coupling_interval(ObjectReader& water) {
+  constexpr long long kMost = 1000;
+  const json* v = water.take("coupling_interval");
+  if (!v) return std::nullopt;
+  if (v->is_string()) {
+    if (v->get<std::string>() == "auto") return 0;
+    water.error("coupling_interval", "expected \"auto\" or an integer in [1, " + std::to_string(kMost) + "], got \"" +
+                                         v->get<std::string>() + "\"");
+    return std::nullopt;
+  }
+  const auto n = case_json::read_integer(*v, water.path_of("coupling_interval"), 1, kMost, water.errors());
+  return n ? std::optional<int>(static_cast<int>(*n)) : std::nullopt;
+}
 
 std::vector<DomainFace> parse_faces(const json& v, const std::string& path, bool periodic_x,
                                     CaseErrors& errors) {

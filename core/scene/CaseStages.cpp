@@ -55,6 +55,7 @@ StageWater parse_stage_water(const json& v, const std::string& path, const Stage
   w.unit_weight = r.number("unit_weight", positive("N/m^3"), Need::Optional, "");
   w.bulk_modulus = r.number("bulk_modulus", positive("Pa"), Need::Optional, "");
   w.permeability = r.number("permeability", positive("m/s"), Need::Optional, "");
+  w.coupling_interval = parse_coupling_interval(r);
   if (const json* f = r.take("drained_faces"))
     w.drained_faces =
         parse_faces(*f, r.path_of("drained_faces"), ctx.scene.domain.box.periodic_x, ctx.errors);
@@ -379,6 +380,9 @@ std::optional<StageSpec> parse_stage(const json& v, const std::string& path, std
       stage.loading = HoldLoading{};
   }
   if (const json* w = r.take("water")) stage.water = parse_stage_water(*w, r.path_of("water"), ctx);
+  if (*type == StageType::TorsionShear && stage.water.coupling_interval.value_or(1) != 1)
+    r.error("water", "coupling_interval: a torsion_shear stage updates the water every step (its cap and "
+                     "membrane forces read the pressures each step); give 1 or leave it out");
 
   if (const auto* t = std::get_if<TorsionShearLoading>(&stage.loading);
       t && t->drainage == Drainage::Undrained && scene.water) {

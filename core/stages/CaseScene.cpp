@@ -82,6 +82,7 @@ void apply_stage_water(PoreWaterCoupling& water, const WaterSpec& spec) {
     water.grid().set_drained(face, false);
   }
   for (DomainFace face : spec.drained_faces) water.grid().set_drained(face, true);
+  water.set_coupling_interval(spec.coupling_interval);
 }
 
 void apply_water_sources(PoreWaterCoupling& water, const std::vector<CellSource>& sources,

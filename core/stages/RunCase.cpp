@@ -38,7 +38,11 @@ void run_stage(StageRun& run, const StageSpec& stage) {
         else run_hold_stage(run, stage);
       },
       stage.loading);
-  if (run.water) record_skempton_B(run, stage.name);
+  if (run.water) {
+    run.diagnostics[stage.name + "/water_coupling_interval"] = static_cast<std::int64_t>(run.water->coupling_interval());
+    run.water->close_interval(run.sim.particles());
+    record_skempton_B(run, stage.name);
+  }
 }
 
 }  // namespace

@@ -151,6 +151,9 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   CapPressure* cap_pressure = nullptr;
   std::vector<std::size_t> reservoir;  // the cells above the cap while it is sealed
   if (run.water) {
+    // The cap's piston force and the membrane read the pressures every step, and the cap with the
+    // water below is a stiff spring: a force from pressures a few steps old would pump energy into it.
+    run.water->set_coupling_interval(1);
     run.water->grid().set_drained(DomainFace::ZHigh, true);
     auto model = std::make_unique<CapPressure>(run.water->grid(), cap, typed.plate);
     cap_pressure = model.get();

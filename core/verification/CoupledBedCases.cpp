@@ -142,14 +142,17 @@ PlateBed continue_preloaded(std::unique_ptr<PoreWaterCoupling> water) {
 }
 
 // The water grid under the plate: its top face (inside the plate layer) is drained.
-std::unique_ptr<PoreWaterCoupling> grid_under_plate(double Ew, double k, WaterTransport transport) {
+std::unique_ptr<PoreWaterCoupling> grid_under_plate(double Ew, double k, WaterTransport transport,
+                                                    int coupling_interval) {
   Domain d;
   d.hi = Vec3(kCell, kCell, kGridTop);
   d.periodic_x = true;
   PoreWaterGrid grid(d, kCell, water_parameters(Ew, k, kGammaW), WaterUpdate::Implicit);
   grid.set_drained(DomainFace::ZHigh);
   grid.set_transport(transport);
-  return std::make_unique<PoreWaterCoupling>(std::move(grid));
+  auto coupling = std::make_unique<PoreWaterCoupling>(std::move(grid));
+  coupling->set_coupling_interval(coupling_interval);
+  return coupling;
 }
 
 // Pore-volume-weighted mean excess pressure of the grid.
@@ -186,10 +189,10 @@ const CoupledBedSkeleton& coupled_bed_skeleton() {
 }
 
 
-UndrainedLoading undrained_loading(WaterTransport transport) {
+UndrainedLoading undrained_loading(WaterTransport transport, int coupling_interval) {
   const CoupledBedSkeleton& s = coupled_bed_skeleton();
   const double Ew = s.porosity * s.modulus;
-  PlateBed b = continue_preloaded(grid_under_plate(Ew, 0.0, transport));
+  PlateBed b = continue_preloaded(grid_under_plate(Ew, 0.0, transport, coupling_interval));
   b.sim->run(10);
   b.set_stress(kPreload + kIncrement);
   b.sim->run(kSettle);
@@ -209,7 +212,7 @@ double terzaghi_degree_of_consolidation(double T) {
   return 1 - sum;
 }
 
-Consolidation consolidation(WaterTransport transport, double T_max) {
+Consolidation consolidation(WaterTransport transport, double T_max, int coupling_interval) {
   const CoupledBedSkeleton& s = coupled_bed_skeleton();
   const double Ew = 9 * s.porosity * s.modulus;  // B = 0.9
   Consolidation out;
@@ -217,7 +220,7 @@ Consolidation consolidation(WaterTransport transport, double T_max) {
   const double t_c = 0.04;  // s, H^2 / c_v
   const double cv = kGridTop * kGridTop / t_c;
   out.permeability = cv * kGammaW / (s.modulus * out.B);
-  PlateBed b = continue_preloaded(grid_under_plate(Ew, out.permeability, transport));
+  PlateBed b = continue_preloaded(grid_under_plate(Ew, out.permeability, transport, coupling_interval));
   b.sim->run(10);
   b.set_stress(kPreload + kIncrement);
   const double start = b.sim->time();

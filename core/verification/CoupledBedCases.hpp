@@ -24,12 +24,15 @@ struct CoupledBedSkeleton {
 };
 const CoupledBedSkeleton& coupled_bed_skeleton();
 
+// coupling_interval: DEM steps per water update in the cases below (PoreWaterCoupling), 0 for
+// the automatic choice.
+//
 // k = 0 and Ew = n M (B = 1/2), the plate's stress raised by an increment: the interior cells'
 // mean P / d sigma, Skempton's B, and the bottom and top cells' ratios.
 struct UndrainedLoading {
   double interior_ratio, B, bottom_cell, top_cell;
 };
-UndrainedLoading undrained_loading(WaterTransport transport);
+UndrainedLoading undrained_loading(WaterTransport transport, int coupling_interval = 0);
 
 // Terzaghi's average degree of consolidation for a layer drained on one side.
 double terzaghi_degree_of_consolidation(double T);
@@ -44,7 +47,7 @@ struct Consolidation {
   std::vector<ConsolidationPoint> curve;
   double worst;  // largest |U - U_Terzaghi| from T = 0.1
 };
-Consolidation consolidation(WaterTransport transport, double T_max);
+Consolidation consolidation(WaterTransport transport, double T_max, int coupling_interval = 0);
 
 // 20 layers under 2 cells of water, gravity on, the bottom cell's pressure ramped: the gradient
 // at which the base wall's force, extrapolated linearly, vanishes; Terzaghi's (Gs - 1)(1 - n).

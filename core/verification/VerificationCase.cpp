@@ -153,6 +153,25 @@ std::vector<VerificationCase> verification_cases() {
                    [](double) {
                      return std::vector<AnalyticalComparison>{{consolidation(WaterTransport::WithSkeleton, 1.0).worst, 0}};
                    }});
+  // The water's force as one impulse per coupling interval (CouplingInterval.hpp): the same two
+  // coupled-bed answers with the water updated every 4, 2 and 1 DEM steps. The consolidation
+  // bed's omega_w dt is 0.37, so 4 steps reach omega_w T = 1.5, near the limit of 2 and three
+  // times the automatic choice's 0.5 (which takes 1 step there, 5 on the Skempton bed).
+  cases.push_back({"coupling_interval",
+                   "the skempton_B and terzaghi_consolidation beds with the water updated once every 4 / r DEM steps",
+                   "water updates per 4 DEM steps",
+                   {"B", "max |U - U_T|"},
+                   {1, 2, 4},
+                   {1, 4},
+                   0,
+                   "model errors as in the two cases; the interval should add little to them",
+                   0.05,
+                   [](double r) {
+                     const int n = static_cast<int>(std::lround(4.0 / r));
+                     const UndrainedLoading u = undrained_loading(WaterTransport::WithSkeleton, n);
+                     return std::vector<AnalyticalComparison>{
+                         {u.interior_ratio, u.B}, {consolidation(WaterTransport::WithSkeleton, 1.0, n).worst, 0}};
+                   }});
   cases.push_back({"critical_gradient",
                    "20-layer bed under upward seepage: heave gradient vs Terzaghi's (Gs - 1)(1 - n), consistent form",
                    "run",

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "core/water/CouplingInterval.hpp"
 
 namespace liqdem {
 
@@ -13,10 +18,69 @@ void PoreWaterCoupling::add_forces(StepContext& ctx) {
   grid_.set_threads(ctx.threads);
   if (!grid_.has_pore_volume()) {
     grid_.reset_pore_volume(particles);
-  } else {
-    grid_.advance(particles, ctx.dt);
+    add_water_force(ctx, 1.0);
+    return;
   }
+  if (interval_ == 0) interval_ = choose_interval(particles, ctx.dt);
+  if (pending_steps_ == 0) {
+    velocity_sum_.assign(particles.size(), Vec3::Zero());
+  } else if (velocity_sum_.size() != particles.size()) {
+    throw std::logic_error("pore water: the particle count changed within a coupling interval");
+  }
+  for (std::size_t p = 0; p < particles.size(); ++p) velocity_sum_[p] += particles.velocity[p];
+  ++pending_steps_;
+  pending_time_ += ctx.dt;
+  if (pending_steps_ < interval_) return;
+  const double steps = pending_time_ / ctx.dt;
+  advance_over_interval(particles);
+  add_water_force(ctx, steps);
+}
 
+void PoreWaterCoupling::set_coupling_interval(int steps) {
+  if (steps < 0) throw std::invalid_argument("water coupling interval must be >= 0 steps (0: automatic), got " +
+                                             std::to_string(steps));
+  requested_interval_ = steps;
+  interval_ = 0;
+}
+
+void PoreWaterCoupling::close_interval(const ParticleArrays& particles) {
+  if (pending_steps_ > 0) advance_over_interval(particles);
+  interval_ = 0;
+}
+
+// Each grain's mean velocity over the interval is its displacement over the interval's length:
+// every drift moves it by dt times the velocity summed here.
+void PoreWaterCoupling::advance_over_interval(const ParticleArrays& particles) {
+  for (Vec3& v : velocity_sum_) v /= static_cast<double>(pending_steps_);
+  grid_.advance(particles, velocity_sum_, pending_time_);
+  pending_steps_ = 0;
+  pending_time_ = 0.0;
+}
+
+int PoreWaterCoupling::choose_interval(const ParticleArrays& particles, double dt) const {
+  const double omega = undrained_frequency(particles);
+  if (requested_interval_ > 0) {
+    check_coupling_interval(requested_interval_, omega, dt, "water.coupling_interval");
+    return requested_interval_;
+  }
+  // An explicit water step over the interval keeps half its sub-steps in reserve, for pore
+  // volumes that shrink (and so lower the stable step) during the stage.
+  const double span = grid_.update() == WaterUpdate::Explicit
+                          ? 0.5 * grid_.max_explicit_substeps() * grid_.explicit_stable_time_step()
+                          : std::numeric_limits<double>::infinity();
+  return automatic_coupling_interval(omega, dt, span);
+}
+
+double PoreWaterCoupling::undrained_frequency(const ParticleArrays& particles) const {
+  double min_mass = std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < particles.size(); ++p)
+    if (particles.inv_mass[p] != 0.0) min_mass = std::min(min_mass, particles.mass[p]);
+  if (!std::isfinite(min_mass)) return 0.0;
+  return std::sqrt(added_stiffness(particles) / min_mass);
+}
+
+void PoreWaterCoupling::add_water_force(StepContext& ctx, double steps) {
+  ParticleArrays& particles = ctx.particles;
   grid_.face_pressure_gradients(low_, high_);
   stagger_face_gradients();
   factor_.resize(grid_.cells().cell_count());
@@ -35,7 +99,7 @@ void PoreWaterCoupling::add_forces(StepContext& ctx) {
       weighted += shares.volume[e] * factor_[shares.cell[e]];
     }
     if (inside == 0.0) continue;
-    particles.force[p] += inside * buoyancy_per_volume - weighted * gradient_at(particles.position[p]);
+    particles.force[p] += steps * (inside * buoyancy_per_volume - weighted * gradient_at(particles.position[p]));
   }
 }
 

@@ -21,11 +21,33 @@ class PoreWaterCoupling : public StepModel {
   std::string name() const override { return "pore_water"; }
 
   // While the grid has no pore volumes yet (neither reset nor restored): takes the current ones
-  // as reference (no pressure change). Otherwise advances the water by ctx.dt to the particles'
-  // positions. Then adds to every particle
+  // as reference (no pressure change) and adds the force of the current pressures. Otherwise,
+  // on the last step of a coupling interval, advances the water over the interval to the
+  // particles' positions and adds to every particle the interval's impulse as a force,
+  // steps x (seepage + buoyancy):
   //   seepage  -gradP(x_p) * sum_c v_pc factor_c  (v_pc: its exact volume in cell c), and
   //   buoyancy -rho_w * (its volume in the grid) * g, rho_w = gamma_w / |g|.
+  // On the interval's other steps it only sums the grains' velocities (their mean gives the
+  // water they carry).
   void add_forces(StepContext& ctx) override;
+  bool adds_forces_this_step() const override {
+    const int n = interval_ > 0 ? interval_ : requested_interval_;  // 0: to be chosen, may be 1
+    return !grid_.has_pore_volume() || n == 0 || pending_steps_ + 1 >= n;
+  }
+
+  // Coupling interval in DEM steps (CouplingInterval.hpp): 0, the default, picks it at the next
+  // step by automatic_coupling_interval; n >= 1 is checked then (check_coupling_interval) and
+  // kept. Either way the choice holds until the next call or close_interval().
+  void set_coupling_interval(int steps);
+  // The interval in effect; 0 until the first step after set_coupling_interval/close_interval.
+  int coupling_interval() const { return interval_; }
+  // The water's fastest undrained mode, sqrt(added_stiffness / m_min) over moving particles.
+  double undrained_frequency(const ParticleArrays& particles) const;
+  // Ends the interval under way (a stage's end): advances the water over its steps so that
+  // pressures and pore volumes belong to the particles' positions; the impulse of those steps,
+  // fewer than one interval's, is not applied. The next step starts a fresh interval and chooses
+  // it again (a new stage may change Ew, k or the step).
+  void close_interval(const ParticleArrays& particles);
 
   // Upper bound of the stiffness the water couples to a particle, undrained (no flow):
   // k_p = 12 (1 + r) V_p f Ew h / PV_min, an infinity-norm bound of the force response to
@@ -41,8 +63,17 @@ class PoreWaterCoupling : public StepModel {
   void set_options(const PoreWaterCouplingOptions& options) { options_ = options; }
 
  private:
+  void add_water_force(StepContext& ctx, double steps);  // the water's force, times steps
+  void advance_over_interval(const ParticleArrays& particles);
+  int choose_interval(const ParticleArrays& particles, double dt) const;
+
   PoreWaterGrid grid_;
   PoreWaterCouplingOptions options_;
+  int requested_interval_ = 0;  // 0: automatic
+  int interval_ = 0;            // in effect; 0: to be chosen at the next step
+  int pending_steps_ = 0;       // steps since the last water update
+  double pending_time_ = 0;     // their length [s]
+  std::vector<Vec3> velocity_sum_;  // per particle, over the pending steps
   // Pressure gradient at x: component d linear along d between the two face gradients of the
   // cell holding x, bilinear across d between cell centres. Continuous, exact for a linear P,
   // and, unlike a cell-centred central difference, not blind to odd-even pressure modes.

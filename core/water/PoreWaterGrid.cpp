@@ -219,18 +219,19 @@ void PoreWaterGrid::compute_pore_volume() {
   }
 }
 
-void PoreWaterGrid::sweep(const ParticleArrays& particles, double dt, bool with_flux) {
-  sweep_water_geometry(grid_, particles, dt, with_flux, geometry_, threads_);
+void PoreWaterGrid::sweep(const ParticleArrays& particles, const std::vector<Vec3>& mean_velocity, double dt,
+                          bool with_flux) {
+  sweep_water_geometry(grid_, particles, mean_velocity, dt, with_flux, geometry_, threads_);
   if (!under_cap_) return;
   if (under_cap_->in_cap.size() != particles.size())
     throw std::invalid_argument("water cap: " + std::to_string(under_cap_->in_cap.size()) + " cap flags for " +
                                 std::to_string(particles.size()) + " particles");
   under_cap_->fold(grid_, +1.0, geometry_);
-  if (with_flux) under_cap_->keep_cap_flux(grid_, particles, dt, geometry_.flux);
+  if (with_flux) under_cap_->keep_cap_flux(grid_, particles, mean_velocity, dt, geometry_.flux);
 }
 
 void PoreWaterGrid::reset_pore_volume(const ParticleArrays& particles) {
-  sweep(particles, 0.0, false);
+  sweep(particles, particles.velocity, 0.0, false);
   compute_pore_volume();
   have_pore_volume_ = true;
 }
@@ -252,11 +253,14 @@ void PoreWaterGrid::restore_pore_volume(const std::vector<double>& pore) {
   have_pore_volume_ = true;
 }
 
-void PoreWaterGrid::advance(const ParticleArrays& particles, double dt) {
+void PoreWaterGrid::advance(const ParticleArrays& particles, const std::vector<Vec3>& mean_velocity, double dt) {
   if (!have_pore_volume_) throw std::logic_error("PoreWaterGrid::advance called before reset_pore_volume");
   require(std::isfinite(dt) && dt > 0.0, "time step", dt, "a finite value > 0 s");
   old_pore_.swap(pore_);
-  sweep(particles, dt, transport_ == WaterTransport::WithSkeleton);
+  if (mean_velocity.size() != particles.size())
+    throw std::invalid_argument("water: " + std::to_string(mean_velocity.size()) + " mean velocities for " +
+                                std::to_string(particles.size()) + " particles");
+  sweep(particles, mean_velocity, dt, transport_ == WaterTransport::WithSkeleton);
   compute_pore_volume();
   compute_carried_water(dt);
   if (update_ == WaterUpdate::Explicit)

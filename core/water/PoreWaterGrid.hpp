@@ -82,6 +82,7 @@ class PoreWaterGrid {
   void set_threads(int threads) { threads_ = std::max(threads, 1); }
   // Largest number of explicit sub-steps per advance() before it refuses (default 100).
   void set_max_explicit_substeps(int n);
+  int max_explicit_substeps() const { return max_explicit_substeps_; }
   // Faces are impermeable unless drained (P = 0 on the face, half a cell from the last centre).
   // Periodic x faces cannot be drained (they are not boundaries).
   void set_drained(DomainFace face, bool drained = true);
@@ -116,10 +117,13 @@ class PoreWaterGrid {
   // the count differs from the grid's cells or a volume is not in (0, cell volume].
   void restore_pore_volume(const std::vector<double>& pore);
   bool has_pore_volume() const { return have_pore_volume_; }
-  // One water step of length dt to the particles' current positions (their velocities give the
-  // water the skeleton carries): eq. (1) for the pore volume change, Darcy flow, sources. Throws std::runtime_error if the explicit update would need more
+  // One water step of length dt to the particles' current positions: eq. (1) for the pore volume
+  // change, Darcy flow, sources. The water the skeleton carries comes from the grains' mean
+  // velocities over dt (displacement / dt; over one DEM step, the particles' half-step velocities,
+  // which the first form takes). Throws std::runtime_error if the explicit update would need more
   // than the allowed sub-steps (message gives the stable step), or if a cell loses all pore volume.
-  void advance(const ParticleArrays& particles, double dt);
+  void advance(const ParticleArrays& particles, double dt) { advance(particles, particles.velocity, dt); }
+  void advance(const ParticleArrays& particles, const std::vector<Vec3>& mean_velocity, double dt);
 
   // Stability limit of one explicit step at the current pore volumes:
   // min over cells of 2 (PV/Ew) / (sum of face conductances + those to free neighbours);
@@ -158,7 +162,8 @@ class PoreWaterGrid {
   struct ImplicitSolver;
 
   void rebuild_topology();
-  void sweep(const ParticleArrays& particles, double dt, bool with_flux);  // geometry_, a held specimen folded in
+  // geometry_, a held specimen folded in
+  void sweep(const ParticleArrays& particles, const std::vector<Vec3>& mean_velocity, double dt, bool with_flux);
   void compute_pore_volume();  // from geometry_
   void compute_carried_water(double dt);
   void explicit_step(const std::vector<double>& old_pore, double dt);

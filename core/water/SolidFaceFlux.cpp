@@ -34,7 +34,7 @@ void accumulate_solid_face_flux(const CellGrid& grid, const ParticleArrays& part
                                 int threads) {
   WaterGeometry geometry;
   std::swap(geometry.flux, flux);
-  sweep_water_geometry(grid, particles, dt, true, geometry, threads);
+  sweep_water_geometry(grid, particles, particles.velocity, dt, true, geometry, threads);
   std::swap(flux, geometry.flux);
 }
 

@@ -72,7 +72,7 @@ void accumulate_solid_volume(const CellGrid& grid, const ParticleArrays& particl
   WaterGeometry geometry;
   geometry.cell_solid.swap(cell_solid);
   std::swap(geometry.shares, shares);
-  sweep_water_geometry(grid, particles, 0.0, false, geometry, threads);
+  sweep_water_geometry(grid, particles, particles.velocity, 0.0, false, geometry, threads);
   cell_solid.swap(geometry.cell_solid);
   std::swap(shares, geometry.shares);
 }

@@ -23,8 +23,9 @@ struct SpecimenUnderCap {
   // (sign -1), in geometry.cell_solid; the shares themselves keep the grains' true cells.
   void fold(const CellGrid& grid, double sign, WaterGeometry& geometry) const;
   // The plane's faces keep the cap grains' sections and solid flux alone, taken as the sweep
-  // takes them (at the mid-step positions); notes the cap's velocity.
-  void keep_cap_flux(const CellGrid& grid, const ParticleArrays& particles, double dt, SolidFaceFlux& flux);
+  // takes them (at the mid-step positions, from the sweep's mean velocities); notes the cap's velocity.
+  void keep_cap_flux(const CellGrid& grid, const ParticleArrays& particles, const std::vector<Vec3>& velocity,
+                     double dt, SolidFaceFlux& flux);
   bool on_plane(const CellGrid& grid, std::size_t cell_above, int axis) const {
     return axis == 2 && grid.ijk(cell_above)[2] == plane;
   }

@@ -24,8 +24,8 @@ struct Part {
 
 }  // namespace
 
-void sweep_water_geometry(const CellGrid& grid, const ParticleArrays& particles, double dt, bool with_flux,
-                          WaterGeometry& geometry, int threads) {
+void sweep_water_geometry(const CellGrid& grid, const ParticleArrays& particles, const std::vector<Vec3>& velocity,
+                          double dt, bool with_flux, WaterGeometry& geometry, int threads) {
   const std::size_t n = particles.size();
   ParticleCellShares& shares = geometry.shares;
   SolidFaceFlux& flux = geometry.flux;
@@ -53,7 +53,7 @@ void sweep_water_geometry(const CellGrid& grid, const ParticleArrays& particles,
     for (std::size_t p = n * t / T; p < n * (t + 1) / T; ++p) {
       const std::size_t before = part.cell.size();
       const double r = particles.radius[p];
-      const Vec3& v = particles.velocity[p];
+      const Vec3& v = velocity[p];
       // Inside one cell at the step's end with room for the half-step back (plus 1e-9 h, far
       // above round-off): one share, its whole volume, and no sections at the mid-step position
       // either. This is what the general calls below give such a sphere.

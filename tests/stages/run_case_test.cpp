@@ -131,6 +131,15 @@ TEST(RunCase, WetStagesReportSkemptonsB) {
   EXPECT_EQ(value("hold/water_bulk_modulus_pa"), 2.2e8);
   EXPECT_LT(value("pack/skempton_B"), 0.5);
   EXPECT_GT(value("hold/skempton_B"), 0.99);
+  // The automatic coupling interval: the soft packing water lets the water's force act once every
+  // several steps; the hold's 1100 times stiffer water allows fewer (docs/water.md).
+  const auto interval = [&](const std::string& stage) {
+    return std::get<std::int64_t>(diagnostics.at(stage + "/water_coupling_interval"));
+  };
+  std::printf("coupling interval: pack %lld, hold %lld steps\n", static_cast<long long>(interval("pack")),
+              static_cast<long long>(interval("hold")));
+  EXPECT_GT(interval("pack"), 1);
+  EXPECT_LT(interval("hold"), interval("pack"));
 
   // The reported modulus is that of the run's own contacts: recomputed from the final state
   // (the end of the hold) with a fresh neighbour list. The list's skin does not matter (only

@@ -149,6 +149,7 @@ TEST(PoreWaterCoupling, AddedStiffnessBoundsTheUndrainedFaceMode) {
     grid.set_transport(transport);
     grid.set_skeleton_porosity_cap(0.4);  // these cells are nearly empty; treat them as a skeleton
     PoreWaterCoupling model(std::move(grid));
+    model.set_coupling_interval(1);  // the response within one step
     ParticleArrays p;
     for (int j = 0; j < 4; ++j)
       for (int k = 0; k < 4; ++k) p.add(Vec3(1.0, 0.125 + 0.25 * j, 0.125 + 0.25 * k), 0.12, 2650.0);
