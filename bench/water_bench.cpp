@@ -133,7 +133,8 @@ int main(int argc, char** argv) {
   std::printf("N=%zu, %d thread(s), cells %d x %d x %d of %.3g mm (%.2f median diameters), Ew %.3g Pa, k %.3g m/s\n",
               bed.particles.size(), threads, cells[0], cells[1], cells[2], 1e3 * w.cell, w.cell / kMedianDiameter, Ew,
               k);
-  std::printf("dt %.3g s for all runs (the coupled default; dry alone would take %.3g s); explicit sub-steps %d per DEM step\n",
+  std::printf("dt %.3g s for all runs (the coupled default; dry alone would take %.3g s); "
+              "explicit sub-steps %d per DEM step\n",
               dt, kTimeStep, substeps);
   std::printf("automatic coupling interval: explicit %d, implicit %d DEM steps per water update\n", interval[0],
               interval[1]);

@@ -455,7 +455,8 @@ void Simulation::run(long long steps) {
     if (!models_.empty()) {
       // The work meter copies every force around the models; a step on which none of them adds
       // one (the water between its updates) needs no copy.
-      const bool acting = std::any_of(models_.begin(), models_.end(), [](const auto& m) { return m->adds_forces_this_step(); });
+      const bool acting =
+          std::any_of(models_.begin(), models_.end(), [](const auto& m) { return m->adds_forces_this_step(); });
       if (acting) work_.save_forces(particles_);
       StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
       for (auto& m : models_) m->add_forces(ctx);

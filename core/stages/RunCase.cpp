@@ -1,6 +1,7 @@
 // run_case (core/scene/CaseRun.hpp): a case's stages in order, one result file.
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "core/integration/EnergyBalance.hpp"
@@ -39,7 +40,8 @@ void run_stage(StageRun& run, const StageSpec& stage) {
       },
       stage.loading);
   if (run.water) {
-    run.diagnostics[stage.name + "/water_coupling_interval"] = static_cast<std::int64_t>(run.water->coupling_interval());
+    run.diagnostics[stage.name + "/water_coupling_interval"] =
+        static_cast<std::int64_t>(run.water->coupling_interval());
     run.water->close_interval(run.sim.particles());
     record_skempton_B(run, stage.name);
   }
