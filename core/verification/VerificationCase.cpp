@@ -156,7 +156,7 @@ std::vector<VerificationCase> verification_cases() {
   // The water's force as one impulse per coupling interval (CouplingInterval.hpp): the same two
   // coupled-bed answers with the water updated every 4, 2 and 1 DEM steps. The consolidation
   // bed's omega_w dt is 0.37, so 4 steps reach omega_w T = 1.5, near the limit of 2 and three
-  // times the automatic choice's 0.5 (which takes 1 step there, 5 on the Skempton bed).
+  // times the automatic choice's 0.5 (which takes 1 step there, 3 on the Skempton bed).
   cases.push_back({"coupling_interval",
                    "the skempton_B and terzaghi_consolidation beds with the water updated once every 4 / r DEM steps",
                    "water updates per 4 DEM steps",

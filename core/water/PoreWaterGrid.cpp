@@ -256,10 +256,10 @@ void PoreWaterGrid::restore_pore_volume(const std::vector<double>& pore) {
 void PoreWaterGrid::advance(const ParticleArrays& particles, const std::vector<Vec3>& mean_velocity, double dt) {
   if (!have_pore_volume_) throw std::logic_error("PoreWaterGrid::advance called before reset_pore_volume");
   require(std::isfinite(dt) && dt > 0.0, "time step", dt, "a finite value > 0 s");
-  old_pore_.swap(pore_);
   if (mean_velocity.size() != particles.size())
     throw std::invalid_argument("water: " + std::to_string(mean_velocity.size()) + " mean velocities for " +
                                 std::to_string(particles.size()) + " particles");
+  old_pore_.swap(pore_);
   sweep(particles, mean_velocity, dt, transport_ == WaterTransport::WithSkeleton);
   compute_pore_volume();
   compute_carried_water(dt);
