@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
   const WaterSetup w = water_over(bed, cell_diameters, Ew, k);
   double dt = 0;
   int substeps = 0, interval[2] = {};  // explicit, implicit
-  for (int u = 0; u < 2; ++u) {
+  for (int u = 0; u < 2; ++u) {  // kRuns[3] and kRuns[4], the automatic runs, choose the intervals
     Simulation probe = make_run(bed, w, kRuns[3 + u], threads, 0.0);
     dt = probe.time_step();
     probe.step();
