@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <variant>
 
 #include "core/stages/TorsionShearStage.hpp"
 
@@ -53,14 +55,19 @@ void refuse_explicit_water(const StageSpec& stage, const WaterSpec& w, Simulatio
   double porosity = 1;
   for (std::size_t c = 0; c < probe.cells().cell_count(); ++c)
     if (probe.solid_volume(c) > 0) porosity = std::min(porosity, probe.porosity(c));
+  // A given coupling interval makes one water step span that many DEM steps (a torsion stage
+  // couples every step; the automatic interval keeps within the sub-steps by itself).
+  const bool torsion = std::holds_alternative<TorsionShearLoading>(stage.loading);
+  const int steps = torsion ? 1 : std::max(1, w.coupling_interval);
   const double dt = sim.time_step();
   const double compaction = std::max(1.0, porosity / kDensestPorosity);
   try {
-    probe.explicit_substeps(dt * compaction);
+    probe.explicit_substeps(steps * dt * compaction);
   } catch (const std::runtime_error& e) {
     std::ostringstream msg;
     msg << "refused before the run: stage '" << stage.name << "' (Ew = " << w.bulk_modulus << " Pa, k = " << w.permeability
-        << " m/s): with the bed compacted to porosity " << kDensestPorosity << ", " << e.what();
+        << " m/s" << (steps > 1 ? ", coupling_interval " + std::to_string(steps) + " steps" : std::string())
+        << "): with the bed compacted to porosity " << kDensestPorosity << ", " << e.what();
     throw std::invalid_argument(msg.str());
   }
 }

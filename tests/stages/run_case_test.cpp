@@ -12,6 +12,7 @@
 #include "core/scene/CaseDescription.hpp"
 #include "core/scene/CaseRun.hpp"
 #include "core/stages/ElementTyping.hpp"
+#include "core/stages/RunLimits.hpp"
 #include "core/water/SkeletonBulkModulus.hpp"
 
 namespace liqdem {
@@ -154,6 +155,31 @@ TEST(RunCase, WetStagesReportSkemptonsB) {
   const double volume = box.size().x() * box.size().y() * bed_height(final.particles, box.lo.z());
   const double K = skeleton_bulk_modulus(final.particles, neighbours, law, box.length_x(), volume);
   EXPECT_NEAR(value("hold/skeleton_bulk_modulus_pa"), K, 1e-9 * K);
+}
+
+TEST(RunCase, AnExplicitWaterStepOverAGivenIntervalIsRefusedBeforeTheRun) {
+  // The explicit update's sub-steps cover one water step; a given coupling interval makes that
+  // step span n DEM steps. Accepted every step and automatically, refused at 1000 steps.
+  nlohmann::json c = test_case("packing_small.json");
+  c["scene"]["water"]["update"] = "explicit";
+  auto limits_of = [&](const nlohmann::json& water) {
+    nlohmann::json v = c;
+    v["stages"][0]["water"].update(water);
+    const CaseDescription d = parse_case(v);
+    RunnableScene scene = build_scene(d, nullptr, 1);
+    refuse_beyond_limits(d, scene);
+  };
+  EXPECT_NO_THROW(limits_of({{"coupling_interval", 1}}));
+  EXPECT_NO_THROW(limits_of({{"coupling_interval", "auto"}}));
+  try {
+    limits_of({{"coupling_interval", 1000}});
+    FAIL() << "expected the interval's water step to be refused";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("refused before the run"), std::string::npos) << m;
+    EXPECT_NE(m.find("coupling_interval 1000 steps"), std::string::npos) << m;
+    EXPECT_NE(m.find("sub-steps, more than the maximum"), std::string::npos) << m;
+  }
 }
 
 // Dry constant-volume cycles in strain control: the imposed shear strain has double amplitude
