@@ -22,6 +22,13 @@ void PoreWaterCoupling::add_forces(StepContext& ctx) {
     return;
   }
   if (interval_ == 0) interval_ = choose_interval(particles, ctx.dt);
+  if (interval_ == 1 && pending_steps_ == 0) {
+    // Over one step the mean velocity is the half-step velocity itself: the same bits as the
+    // sums below give, without their three passes over the particles every step.
+    grid_.advance(particles, ctx.dt);
+    add_water_force(ctx, 1.0);
+    return;
+  }
   if (pending_steps_ == 0) {
     velocity_sum_.assign(particles.size(), Vec3::Zero());
   } else if (velocity_sum_.size() != particles.size()) {
