@@ -8,8 +8,7 @@
 
 namespace liqdem {
 
-ConfiningPressure::ConfiningPressure(double pressure, double column, MembranePorePressure pore_pressure)
-    : column_(column), pore_pressure_(std::move(pore_pressure)) {
+ConfiningPressure::ConfiningPressure(double pressure, double column) : column_(column) {
   if (!(column > 0)) throw std::invalid_argument("confining pressure: column size must be > 0 m, got " + std::to_string(column));
   set_pressure(pressure);
 }
@@ -56,14 +55,10 @@ void ConfiningPressure::select_outermost(ParticleArrays& p, const Domain& d) {
 void ConfiningPressure::add_forces(StepContext& ctx) {
   ParticleArrays& p = ctx.particles;
   select_outermost(p, ctx.domain);
-  // The membrane cannot pull: pore pressure above Pc leaves the side unloaded, not drawn out.
-  const double net = std::max(0.0, pressure_ - (pore_pressure_ ? pore_pressure_() : 0.0));
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double side = p.type[i] == ParticleType::SideNegY ? 1.0
-                        : p.type[i] == ParticleType::SidePosY ? -1.0
-                                                              : 0.0;
-    if (side == 0.0) continue;
-    p.force[i].y() += side * net * std::numbers::pi * p.radius[i] * p.radius[i];
+    const double in = side_inward_y(p.type[i]);
+    if (in == 0.0) continue;
+    p.force[i].y() += in * pressure_ * std::numbers::pi * p.radius[i] * p.radius[i];
   }
 }
 

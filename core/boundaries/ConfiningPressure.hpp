@@ -1,17 +1,15 @@
 #pragma once
-#include <functional>
 #include <vector>
 
 #include "core/integration/StepModel.hpp"
 
 namespace liqdem {
 
-// The paper's prescribed-force boundary, eq. (3): Fc = (Pc - u) * pi * r_i^2 on each outermost
-// element, pushing type 3 (y = lo side) towards +y and type 4 (y = hi side) towards -y. It replaces
-// the rigid y walls of packing with the inner and outer cell pressures of the hollow cylinder;
-// u is the pore pressure behind the membrane (zero for a dry specimen), one value for the whole
-// membrane: the fixed cells reach past the moving membrane, and a side cell that grains leave goes
-// into a suction that would pull the membrane in further, a feedback a real specimen does not have.
+// The paper's prescribed-force boundary, eq. (3): Fc = Pc * pi * r_i^2 on each outermost element,
+// pushing type 3 (y = lo side) towards +y and type 4 (y = hi side) towards -y. It replaces the
+// rigid y walls of packing with the inner and outer cell pressures of the hollow cylinder. In
+// water the membrane also holds the pore water in, which pushes back with u pi r_i^2
+// (MembranePressure), so a side element carries the paper's (Pc - u) pi r_i^2.
 //
 // The paper types the outermost elements once. Here they are chosen again every step: the free
 // elements are binned in (x, z) columns of area pi r_median^2 (so one element per column carries
@@ -20,11 +18,8 @@ namespace liqdem {
 // that sinks into the specimen stops being pushed, so no grain is squeezed out or driven through.
 class ConfiningPressure : public StepModel {
  public:
-  using MembranePorePressure = std::function<double()>;
-
-  // column: edge of the (x, z) columns [m]; pore_pressure: the excess pore pressure behind the
-  // membrane, read once per step (after the water's update), or empty for a dry specimen.
-  ConfiningPressure(double pressure, double column, MembranePorePressure pore_pressure = {});
+  // column: edge of the (x, z) columns [m].
+  ConfiningPressure(double pressure, double column);
   std::string name() const override { return "confining_pressure"; }
   void add_forces(StepContext& ctx) override;
   double pressure() const { return pressure_; }
@@ -36,7 +31,6 @@ class ConfiningPressure : public StepModel {
  private:
   double pressure_;
   double column_;
-  MembranePorePressure pore_pressure_;
   std::vector<int> lowest_, highest_;  // per column: element index, or -1
 };
 

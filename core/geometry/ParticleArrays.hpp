@@ -16,6 +16,12 @@ enum class ParticleType : std::uint8_t {
   SidePosY = 4,     // outermost on the y = hi side
 };
 
+// The y component of a side element's inward normal: +1 on the y = lo side, -1 on the y = hi
+// side, 0 for any other element.
+inline double side_inward_y(ParticleType t) {
+  return t == ParticleType::SideNegY ? 1.0 : t == ParticleType::SidePosY ? -1.0 : 0.0;
+}
+
 // Spheres as structure-of-arrays: one array per attribute, index = particle.
 // Masses and inertias are derived from radius and density and cached because the step loop
 // divides by them every step.

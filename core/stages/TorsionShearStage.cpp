@@ -10,6 +10,7 @@
 #include "core/boundaries/ConfiningPressure.hpp"
 #include "core/stages/ElementTyping.hpp"
 #include "core/water/CapPressure.hpp"
+#include "core/water/MembranePressure.hpp"
 
 namespace liqdem {
 
@@ -88,25 +89,26 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
                                 " elements lie above the plate level, too few to cover the specimen; "
                                 "lower plate_level (now " + std::to_string(load.plate_level) + ")");
 
-  // Membrane sides are loaded by the cell pressure less the pore pressure behind the membrane;
-  // the y walls stay only as stops at the packed width. They take load once the pore pressure
-  // reaches Pc (liquefaction) and the membrane goes slack: the cells do not see lateral volume
-  // change, so nothing else would hold the grains in. With wall sides (and at constant volume)
+  // Membrane sides are loaded by the cell pressure; in water the membrane also holds the pore
+  // water in (SpecimenInMembrane), which pushes the side grains back (MembranePressure). The y
+  // walls of packing stay as stops at the packed width. With wall sides (and at constant volume)
   // the walls are the sides: the specimen keeps its width.
   const bool undrained = load.drainage == Drainage::Undrained;
   ConfiningPressure* cell_pressure = nullptr;
+  MembranePressure* membrane_pressure = nullptr;
   if (load.sides == Sides::Membrane) {
     std::vector<double> sorted(radius);
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double column = std::sqrt(std::numbers::pi) * sorted[sorted.size() / 2];
-    ConfiningPressure::MembranePorePressure pore;
-    if (run.water) {
-      const PoreWaterGrid& grid = run.water->grid();
-      pore = [&grid, cap] { return specimen_pore_pressure(grid, cap); };
-    }
-    auto confining = std::make_unique<ConfiningPressure>(0.0, column, std::move(pore));
+    auto confining = std::make_unique<ConfiningPressure>(0.0, column);
     cell_pressure = confining.get();
     sim.add_model(std::move(confining));
+    if (run.water) {
+      run.water->grid().enclose_in_membrane();
+      auto membrane = std::make_unique<MembranePressure>(run.water->grid(), column);
+      membrane_pressure = membrane.get();
+      sim.add_model(std::move(membrane));
+    }
   }
 
   sim.remove_groups();
@@ -274,7 +276,7 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   });
   // The stage's boundary models end with it; a later stage declares its own.
   std::erase_if(sim.models(), [&](const std::unique_ptr<StepModel>& m) {
-    return m.get() == cell_pressure || m.get() == cap_pressure;
+    return m.get() == cell_pressure || m.get() == membrane_pressure || m.get() == cap_pressure;
   });
   sim.models_changed();
   if (run.water) {

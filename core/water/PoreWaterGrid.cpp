@@ -112,11 +112,17 @@ void PoreWaterGrid::hold_specimen_under_cap(int plane, std::vector<char> in_cap)
   compute_pore_volume();
 }
 
+void PoreWaterGrid::enclose_in_membrane() {
+  if (!have_pore_volume_) throw std::logic_error("PoreWaterGrid::enclose_in_membrane called before reset_pore_volume");
+  membrane_ = SpecimenInMembrane{std::vector<double>(grid_.cell_count(), 0.0)};
+}
+
 void PoreWaterGrid::clear_seals() {
   for (auto& s : sealed_) s.clear();
-  if (under_cap_) {
-    under_cap_->fold(grid_, -1.0, geometry_);
+  if (under_cap_) under_cap_->fold(grid_, -1.0, geometry_);
+  if (under_cap_ || membrane_) {
     under_cap_.reset();
+    membrane_.reset();
     compute_pore_volume();
   }
   rebuild_topology();
@@ -209,11 +215,14 @@ void PoreWaterGrid::compute_pore_volume() {
   const double cell = grid_.cell_volume();
   pore_.resize(grid_.cell_count());
   for (std::size_t a = 0; a < grid_.cell_count(); ++a) {
-    pore_[a] = cell - solid[a];
+    const double outside = outside_membrane(a);
+    pore_[a] = cell - solid[a] - outside;
     if (!(pore_[a] > 0.0)) {
       std::ostringstream msg;
-      msg << "water: " << cell_name(grid_, a) << " has no pore volume left (solid " << solid[a] << " m^3 in a cell of "
-          << cell << " m^3); particles overlap too much for eq. (1)";
+      msg << "water: " << cell_name(grid_, a) << " has no pore volume left (solid " << solid[a] << " m^3";
+      if (outside != 0.0) msg << " and " << outside << " m^3 outside the membrane";
+      msg << " in a cell of " << cell << " m^3); "
+          << (outside > 0.0 ? "the membrane moved in past the cell's pores" : "particles overlap too much for eq. (1)");
       throw std::runtime_error(msg.str());
     }
   }
@@ -237,6 +246,8 @@ void PoreWaterGrid::reset_pore_volume(const ParticleArrays& particles) {
 }
 
 void PoreWaterGrid::restore_pore_volume(const std::vector<double>& pore) {
+  // The restored volumes are a plain grid's: a held cap or a membrane would be read as solid.
+  if (under_cap_ || membrane_) throw std::logic_error("PoreWaterGrid::restore_pore_volume called with a cap or membrane on");
   if (pore.size() != grid_.cell_count())
     throw std::invalid_argument("water: restoring " + std::to_string(pore.size()) + " pore volumes on a grid of " +
                                 std::to_string(grid_.cell_count()) + " cells");
@@ -261,6 +272,7 @@ void PoreWaterGrid::advance(const ParticleArrays& particles, const std::vector<V
                                 std::to_string(particles.size()) + " particles");
   old_pore_.swap(pore_);
   sweep(particles, mean_velocity, dt, transport_ == WaterTransport::WithSkeleton);
+  if (membrane_) membrane_->move(grid_, under_cap_ ? &*under_cap_ : nullptr, particles, mean_velocity, dt);
   compute_pore_volume();
   compute_carried_water(dt);
   if (update_ == WaterUpdate::Explicit)

@@ -11,6 +11,7 @@
 #include "core/geometry/Domain.hpp"
 #include "core/geometry/ParticleArrays.hpp"
 #include "core/water/CellGrid.hpp"
+#include "core/water/SpecimenInMembrane.hpp"
 #include "core/water/SpecimenUnderCap.hpp"
 #include "core/water/WaterGeometrySweep.hpp"
 
@@ -98,7 +99,20 @@ class PoreWaterGrid {
   // cap moves the water under the whole plane as a piston (SpecimenUnderCap; CapPressure is the
   // matching force). Takes the current pore volumes as PV(t-1) with them so held.
   void hold_specimen_under_cap(int plane, std::vector<char> in_cap);
-  // Opens every sealed plane and lets a held specimen's grains go (same PV(t-1) rule).
+  // The y sides are a membrane on the side grains (SpecimenInMembrane; MembranePressure is the
+  // matching force): from here on, the water a side moving in displaces stays in the specimen.
+  // Starts with nothing outside the membrane.
+  void enclose_in_membrane();
+  bool has_membrane() const { return membrane_.has_value(); }
+  // Volume outside the membrane in a cell (0 without one) [m^3].
+  double outside_membrane(std::size_t cell) const { return membrane_ ? membrane_->outside[cell] : 0.0; }
+  // The cell whose water a specimen grain at x is in: the cell holding x, or below a held cap.
+  std::size_t specimen_cell(const Vec3& x) const {
+    const std::size_t cell = grid_.cell_containing(x);
+    return under_cap_ ? under_cap_->specimen_cell(grid_, cell) : cell;
+  }
+  // Opens every sealed plane, lets a held specimen's grains go and takes the membrane off (same
+  // PV(t-1) rule: the pore volumes they leave become PV(t-1), the pressures stay).
   void clear_seals();
   // Sources. An inflow rate [m^3/s] of water entering the cell (negative withdraws); a prescribed
   // excess pressure holds the cell at P and supplies whatever flows to its neighbours.
@@ -138,7 +152,8 @@ class PoreWaterGrid {
   double solid_volume(std::size_t cell) const { return geometry_.cell_solid[cell]; }
   double pore_volume(std::size_t cell) const { return pore_[cell]; }
   const std::vector<double>& pore_volumes() const { return pore_; }
-  double porosity(std::size_t cell) const { return pore_[cell] / grid_.cell_volume(); }
+  // Of the cell's part inside the membrane, if there is one.
+  double porosity(std::size_t cell) const { return pore_[cell] / (grid_.cell_volume() - outside_membrane(cell)); }
   // PV / V_solid; +infinity for a cell without solid.
   double void_ratio(std::size_t cell) const;
   // Pressure gradient [Pa/m] across each cell's low and high face per axis: interior
@@ -184,6 +199,7 @@ class PoreWaterGrid {
   bool drained_[6] = {false, false, false, false, false, false};
   std::vector<char> sealed_[3];  // per axis, per face plane 0..n: 1 if sealed
   std::optional<SpecimenUnderCap> under_cap_;
+  std::optional<SpecimenInMembrane> membrane_;
   bool have_pore_volume_ = false;
 
   std::vector<double> pressure_, pore_, inflow_;

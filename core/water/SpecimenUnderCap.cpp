@@ -9,10 +9,10 @@ void SpecimenUnderCap::fold(const CellGrid& grid, double sign, WaterGeometry& ge
   for (std::size_t p = 0; p + 1 < shares.offset.size(); ++p) {
     if (in_cap[p]) continue;
     for (std::size_t e = shares.offset[p]; e < shares.offset[p + 1]; ++e) {
-      const auto c = grid.ijk(shares.cell[e]);
-      if (c[2] < plane) continue;
+      const std::size_t below = specimen_cell(grid, shares.cell[e]);
+      if (below == shares.cell[e]) continue;
       geometry.cell_solid[shares.cell[e]] -= sign * shares.volume[e];
-      geometry.cell_solid[grid.index(c[0], c[1], plane - 1)] += sign * shares.volume[e];
+      geometry.cell_solid[below] += sign * shares.volume[e];
     }
   }
 }

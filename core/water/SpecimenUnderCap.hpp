@@ -26,6 +26,12 @@ struct SpecimenUnderCap {
   // takes them (at the mid-step positions, from the sweep's mean velocities); notes the cap's velocity.
   void keep_cap_flux(const CellGrid& grid, const ParticleArrays& particles, const std::vector<Vec3>& velocity,
                      double dt, SolidFaceFlux& flux);
+  // The cell a specimen grain's part in `cell` counts in: the one below the plane, same column, for
+  // a cell at or above it.
+  std::size_t specimen_cell(const CellGrid& grid, std::size_t cell) const {
+    const auto c = grid.ijk(cell);
+    return c[2] < plane ? cell : grid.index(c[0], c[1], plane - 1);
+  }
   bool on_plane(const CellGrid& grid, std::size_t cell_above, int axis) const {
     return axis == 2 && grid.ijk(cell_above)[2] == plane;
   }

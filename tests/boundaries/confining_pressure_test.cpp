@@ -56,34 +56,23 @@ TEST(ConfiningPressure, TypesTheOutermostFreeElementOfEachColumn) {
   EXPECT_EQ(p.type[1], ParticleType::SideNegY);
 }
 
-TEST(ConfiningPressure, ForceIsCellPressureLessPorePressureTimesPiRSquared) {
-  // Eq. (3) with the membrane's pore pressure: Fc = (Pc - u) pi r^2 towards the specimen, exact;
-  // never a pull when u exceeds Pc.
+TEST(ConfiningPressure, ForceIsCellPressureTimesPiRSquared) {
+  // Eq. (3): Fc = Pc pi r^2 towards the specimen, exact. In water MembranePressure adds the pore
+  // pressure's -u pi r^2 (tests/water/MembranePressure_test.cpp).
   const Domain d = strip();
   ParticleArrays p;
   p.add(Vec3(0.005, 0.002, 0.005), 0.001, 2650);
   p.add(Vec3(0.005, 0.008, 0.005), 0.0012, 2650);
   const double Pc = 3e4;
-  double u = 1e4;
-  ConfiningPressure cp(Pc, 0.01, [&u] { return u; });
+  ConfiningPressure cp(Pc, 0.01);
   StepContext ctx = context(p, d);
   cp.add_forces(ctx);
-  EXPECT_DOUBLE_EQ(p.force[0].y(), (Pc - 1e4) * pi * 1e-6);
-  EXPECT_DOUBLE_EQ(p.force[1].y(), -(Pc - 1e4) * pi * 1.44e-6);
+  EXPECT_DOUBLE_EQ(p.force[0].y(), Pc * pi * 1e-6);
+  EXPECT_DOUBLE_EQ(p.force[1].y(), -Pc * pi * 1.44e-6);
   for (std::size_t i = 0; i < p.size(); ++i) {
     EXPECT_EQ(p.force[i].x(), 0.0);
     EXPECT_EQ(p.force[i].z(), 0.0);
   }
-
-  u = 5e4;
-  p.force.assign(p.size(), Vec3::Zero());
-  cp.add_forces(ctx);
-  EXPECT_EQ(p.force[0].y(), 0.0);
-  EXPECT_EQ(p.force[1].y(), 0.0);
-
-  ConfiningPressure dry(Pc, 0.01);
-  dry.add_forces(ctx);
-  EXPECT_DOUBLE_EQ(p.force[1].y(), -Pc * pi * 1.44e-6);
   EXPECT_THROW(ConfiningPressure(-1.0, 0.01), std::invalid_argument);
   EXPECT_THROW(ConfiningPressure(1.0, 0.0), std::invalid_argument);
 }
