@@ -30,25 +30,49 @@ void ConfiningPressure::select_outermost(ParticleArrays& p, const Domain& d) {
     const int k = std::clamp(static_cast<int>((x.z() - d.lo.z()) / extent.z() * nz), 0, nz - 1);
     return static_cast<std::size_t>(k) * nx + i;
   };
+  double reach = 0;  // the largest free grain's radius
   for (std::size_t i = 0; i < p.size(); ++i) {
     ParticleType& t = p.type[i];
     if (t == ParticleType::Base || t == ParticleType::LoadingPlate) continue;
     t = ParticleType::Free;
+    reach = std::max(reach, p.radius[i]);
     const std::size_t c = column_of(p.position[i]);
     const double y = p.position[i].y();
     if (lowest_[c] < 0 || y < p.position[lowest_[c]].y()) lowest_[c] = static_cast<int>(i);
     if (highest_[c] < 0 || y > p.position[highest_[c]].y()) highest_[c] = static_cast<int>(i);
   }
-  const double mid = 0.5 * (d.lo.y() + d.hi.y());
+  // The side's envelope: the median outer extent of the columns' outermost grains. In a column
+  // the specimen does not fill (under the plate, or a hole in its surface) the outermost grain
+  // lies inside the specimen; pushed, it would be driven through, and in water its patch of
+  // membrane would sweep the water out of the cells it crosses. So a grain is a side element only
+  // within one largest radius of the envelope, about as far as a real membrane, bridging from
+  // grain to grain, reaches into the surface.
+  envelope_.clear();
+  for (std::size_t c = 0; c < lowest_.size(); ++c)
+    if (lowest_[c] >= 0) envelope_.push_back(p.position[lowest_[c]].y() - p.radius[lowest_[c]]);
+  if (envelope_.empty()) return;
+  auto median = [this] {
+    const auto mid = envelope_.begin() + static_cast<std::ptrdiff_t>(envelope_.size() / 2);
+    std::nth_element(envelope_.begin(), mid, envelope_.end());
+    return *mid;
+  };
+  const double lo_side = envelope_lo_ = median();
+  envelope_.clear();
+  for (std::size_t c = 0; c < highest_.size(); ++c)
+    if (highest_[c] >= 0) envelope_.push_back(p.position[highest_[c]].y() + p.radius[highest_[c]]);
+  const double hi_side = envelope_hi_ = median();
   for (std::size_t c = 0; c < lowest_.size(); ++c) {
     if (lowest_[c] < 0) continue;
-    // A lone grain in its column is pushed back towards the middle from the side it is on.
-    if (lowest_[c] == highest_[c]) {
-      p.type[lowest_[c]] = p.position[lowest_[c]].y() < mid ? ParticleType::SideNegY : ParticleType::SidePosY;
+    const std::size_t lo = static_cast<std::size_t>(lowest_[c]), hi = static_cast<std::size_t>(highest_[c]);
+    const double lo_gap = p.position[lo].y() - p.radius[lo] - lo_side;  // how far in from the envelope
+    const double hi_gap = hi_side - p.position[hi].y() - p.radius[hi];
+    // A lone grain in its column belongs to the side it is nearer to.
+    if (lo == hi) {
+      if (std::min(lo_gap, hi_gap) <= reach) p.type[lo] = lo_gap <= hi_gap ? ParticleType::SideNegY : ParticleType::SidePosY;
       continue;
     }
-    p.type[lowest_[c]] = ParticleType::SideNegY;
-    p.type[highest_[c]] = ParticleType::SidePosY;
+    if (lo_gap <= reach) p.type[lo] = ParticleType::SideNegY;
+    if (hi_gap <= reach) p.type[hi] = ParticleType::SidePosY;
   }
 }
 

@@ -16,6 +16,8 @@ namespace liqdem {
 // about Pc times its share of the side area) and the lowest-y and highest-y element of each column
 // become types 3 and 4. A grain that surfaces as the specimen deforms is confined at once, and one
 // that sinks into the specimen stops being pushed, so no grain is squeezed out or driven through.
+// Only grains within one largest radius of the side's envelope (the median outer extent over
+// the columns) count: in a column the specimen does not fill, the outermost grain is inside it.
 class ConfiningPressure : public StepModel {
  public:
   // column: edge of the (x, z) columns [m].
@@ -27,11 +29,17 @@ class ConfiningPressure : public StepModel {
 
   // Marks the outermost free elements of each column as types 3 / 4 (and the rest free).
   void select_outermost(ParticleArrays& p, const Domain& d);
+  // The sides' envelopes at the last selection: the median outer extent y of the columns'
+  // lowest and highest elements [m].
+  double envelope_lo() const { return envelope_lo_; }
+  double envelope_hi() const { return envelope_hi_; }
 
  private:
   double pressure_;
   double column_;
   std::vector<int> lowest_, highest_;  // per column: element index, or -1
+  std::vector<double> envelope_;       // scratch: the columns' outer extents on one side
+  double envelope_lo_ = 0, envelope_hi_ = 0;
 };
 
 }  // namespace liqdem

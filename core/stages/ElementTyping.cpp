@@ -51,4 +51,26 @@ double bed_height(const ParticleArrays& p, double base_z) {
   return top - base_z;
 }
 
+void require_plate_over_every_patch(const ParticleArrays& p, const Domain& d, const std::vector<std::uint32_t>& plate,
+                                    double patch, const std::string& context) {
+  const int nx = std::max(1, static_cast<int>(d.size().x() / patch));
+  const int ny = std::max(1, static_cast<int>(d.size().y() / patch));
+  std::vector<char> covered(static_cast<std::size_t>(nx) * ny, 0);
+  for (std::uint32_t i : plate) {
+    const int a = std::clamp(static_cast<int>((p.position[i].x() - d.lo.x()) / d.size().x() * nx), 0, nx - 1);
+    const int b = std::clamp(static_cast<int>((p.position[i].y() - d.lo.y()) / d.size().y() * ny), 0, ny - 1);
+    covered[static_cast<std::size_t>(b) * nx + a] = 1;
+  }
+  const auto bare = std::count(covered.begin(), covered.end(), 0);
+  if (bare == 0) return;
+  const auto first = static_cast<int>(std::find(covered.begin(), covered.end(), 0) - covered.begin());
+  const double x = d.lo.x() + (first % nx + 0.5) * d.size().x() / nx, y = d.lo.y() + (first / nx + 0.5) * d.size().y() / ny;
+  throw std::invalid_argument(context + ": the loading plate leaves " + std::to_string(bare) + " of " +
+                              std::to_string(covered.size()) + " patches of the specimen's top uncovered (the first at x = " +
+                              std::to_string(x) + " m, y = " + std::to_string(y) +
+                              " m); the membrane's cell pressure would squeeze the grains there up past the plate. "
+                              "Level the packing (the lattice across the whole width, or less friction while packing) "
+                              "or lower plate_level");
+}
+
 }  // namespace liqdem

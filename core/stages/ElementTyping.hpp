@@ -1,7 +1,9 @@
 #pragma once
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "core/geometry/Domain.hpp"
 #include "core/geometry/ParticleArrays.hpp"
 
 namespace liqdem {
@@ -22,6 +24,13 @@ struct TypedElements {
 };
 
 TypedElements assign_torsion_types(ParticleArrays& particles, const TorsionTyping& typing);
+
+// A membrane squeezes the specimen's top up wherever no plate lies over it, and a sloped packing
+// can leave a strip of its top below the plate level. Throws std::invalid_argument (context
+// first, then where) unless every patch of `patch` x `patch` of the domain's (x, y) holds a
+// plate element.
+void require_plate_over_every_patch(const ParticleArrays& particles, const Domain& domain,
+                                    const std::vector<std::uint32_t>& plate, double patch, const std::string& context);
 
 // Height of the packed bed: the highest particle top above the base.
 double bed_height(const ParticleArrays& particles, double base_z);

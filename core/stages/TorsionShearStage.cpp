@@ -5,6 +5,7 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <utility>
 #include <stdexcept>
 
 #include "core/boundaries/ConfiningPressure.hpp"
@@ -88,6 +89,7 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     throw std::invalid_argument("stage '" + stage.name + "': only " + std::to_string(typed.plate.size()) +
                                 " elements lie above the plate level, too few to cover the specimen; "
                                 "lower plate_level (now " + std::to_string(load.plate_level) + ")");
+  if (load.sides == Sides::Membrane) require_plate_over_every_patch(sim.particles(), d, typed.plate, 2 * d_max, "stage '" + stage.name + "'");
 
   // Membrane sides are loaded by the cell pressure; in water the membrane also holds the pore
   // water in (SpecimenInMembrane), which pushes the side grains back (MembranePressure). The y
@@ -161,6 +163,16 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     cap_pressure = model.get();
     sim.add_model(std::move(model));
   }
+
+  // With membrane sides the y walls are stops: how much of Pc they take over the cycles tells
+  // whether the membrane or the stops held the specimen.
+  std::vector<std::size_t> side_walls;
+  for (std::size_t w = 0; w < sim.walls().size(); ++w)
+    if (std::abs(sim.walls()[w].normal.y()) > 0.5) side_walls.push_back(w);
+  double wall_load_sum = 0;
+  long wall_load_steps = 0;
+  // The sides' envelopes after the first selection, to compare the membrane's travel with.
+  std::optional<std::pair<double, double>> envelope_start;
 
   double displacement = 0, plate_dz = 0;  // plate motion since the stage start
   double sigma0 = load.vertical_stress;   // effective vertical stress when the cycles start
@@ -262,7 +274,14 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     if (!strain_control && cycling)
       sim.groups()[plate_group].external_force.x() = tau_amp * area * std::sin(kTwoPi * f * (sim.time() - *t_cycles));
     measure();
+    if (cell_pressure && !envelope_start) envelope_start.emplace(cell_pressure->envelope_lo(), cell_pressure->envelope_hi());
     if (!cycling) return false;
+    if (cell_pressure && load.confining_pressure > 0) {
+      double side_force = 0;
+      for (std::size_t w : side_walls) side_force += std::abs(sim.walls()[w].force_on_wall.y());
+      wall_load_sum += side_force / (2 * load.confining_pressure * d.size().x() * specimen_height);
+      ++wall_load_steps;
+    }
     const double cycles = (sim.time() - *t_cycles) * f;
     da.add(static_cast<long>(std::floor(cycles)), displacement / specimen_height);
     max_ru = std::max(max_ru, ru);
@@ -274,6 +293,20 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     // Settled early, the cycles end before the stage's longest time.
     return (liquefied && load.liquefaction.stop) || cycles >= load.control.cycles;
   });
+  const std::string key = stage.name + "/";
+  if (envelope_start) {
+    // How far in the sides moved over the stage, by the envelopes and, in water, by the volume
+    // the membrane displaced over the side area: the two agree if the membrane follows the sides.
+    const double side_area = 2 * d.size().x() * specimen_height;
+    run.diagnostics[key + "side_envelope_inward_travel_m"] =
+        0.5 * ((cell_pressure->envelope_lo() - envelope_start->first) + (envelope_start->second - cell_pressure->envelope_hi()));
+    if (membrane_pressure) {
+      const PoreWaterGrid& grid = run.water->grid();
+      double outside = 0;
+      for (std::size_t c = 0; c < grid.cells().cell_count(); ++c) outside += grid.outside_membrane(c);
+      run.diagnostics[key + "membrane_inward_travel_m"] = outside / side_area;
+    }
+  }
   // The stage's boundary models end with it; a later stage declares its own.
   std::erase_if(sim.models(), [&](const std::unique_ptr<StepModel>& m) {
     return m.get() == cell_pressure || m.get() == membrane_pressure || m.get() == cap_pressure;
@@ -283,13 +316,13 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     run.water->grid().clear_seals();
     for (std::size_t c : reservoir) run.water->grid().clear_prescribed_pressure(c);
   }
-  const std::string key = stage.name + "/";
   run.diagnostics[key + "time_s"] = ran;
   run.diagnostics[key + "liquefied"] = std::int64_t{liquefied};
   run.diagnostics[key + "cycles_to_liquefaction"] = cycles_to_liquefaction;
   run.diagnostics[key + "max_pore_pressure_ratio"] = max_ru;
   run.diagnostics[key + "max_double_amplitude_strain"] = da.largest;
   run.diagnostics[key + "specimen_height_m"] = specimen_height;
+  if (wall_load_steps > 0) run.diagnostics[key + "side_wall_load_fraction"] = wall_load_sum / wall_load_steps;
   run.diagnostics[key + "plate_elements"] = static_cast<std::int64_t>(typed.plate.size());
   run.diagnostics[key + "base_elements"] = static_cast<std::int64_t>(typed.base.size());
 }
