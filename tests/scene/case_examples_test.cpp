@@ -36,13 +36,13 @@ TEST(CaseExamples, TorsionLooseCarriesItsValues) {
   const CaseDescription c = parse_case(read_json(source_dir() / "examples/torsion_loose.json"));
   const SceneSpec& s = c.scene;
   ASSERT_TRUE(s.domain.cells);
-  EXPECT_EQ(s.domain.cells->counts, (std::array<int, 3>{8, 6, 10}));
-  EXPECT_DOUBLE_EQ(s.domain.box.hi.z(), 10 * 0.005);
+  EXPECT_EQ(s.domain.cells->counts, (std::array<int, 3>{8, 6, 12}));
+  EXPECT_DOUBLE_EQ(s.domain.box.hi.z(), 12 * 0.005);
   EXPECT_TRUE(s.domain.box.periodic_x);
   ASSERT_TRUE(s.particles.generation);
-  EXPECT_EQ(s.particles.generation->lattice.count(), 14 * 10 * 17);
-  // Default origin: half a spacing from the low corner.
-  EXPECT_DOUBLE_EQ(s.particles.generation->lattice.origin.y(), 0.5 * 0.0027);
+  EXPECT_EQ(s.particles.generation->lattice.count(), 14 * 10 * 21);
+  // Default origin: half a spacing from the low corner (the y spacing spans the width).
+  EXPECT_DOUBLE_EQ(s.particles.generation->lattice.origin.y(), 0.5 * 0.003);
   EXPECT_DOUBLE_EQ(s.particles.generation->radius.max, 0.00125);
   EXPECT_EQ(s.contact.source, StiffnessSource::WaveTheory);
   EXPECT_DOUBLE_EQ(s.contact.young_modulus, 2e7);
@@ -71,6 +71,8 @@ TEST(CaseExamples, TorsionLooseCarriesItsValues) {
   const auto& t = std::get<TorsionShearLoading>(shear.loading);
   EXPECT_DOUBLE_EQ(t.vertical_stress, 15e3);
   EXPECT_EQ(t.drainage, Drainage::Undrained);
+  EXPECT_EQ(t.sides, Sides::Membrane);
+  EXPECT_DOUBLE_EQ(t.confining_pressure, 15e3);
   EXPECT_DOUBLE_EQ(std::get<StrainControl>(t.control.mode).amplitude, 0.01);
   // The torsion stage lasts consolidation + cycles / frequency at most; it may settle earlier.
   EXPECT_EQ(t.consolidation_strain_rate, 0.01);
