@@ -4,8 +4,8 @@
 
 namespace liqdem {
 
-// The pore water pushes the membrane out: F_i = -P_c pi r_i^2 along the inward normal of each side
-// grain (types 3 and 4), P_c the excess pressure of the grain's specimen cell. With eq. (3)'s
+// The pore water pushes the membrane out: F_i = -u_c pi r_i^2 along the inward normal of each side
+// grain (types 3 and 4), u_c the excess pressure of the grain's specimen cell. With eq. (3)'s
 // Pc pi r_i^2 (ConfiningPressure) the grain gets the paper's (Pc - u) pi r_i^2, with the u of its
 // own cell. It is the reciprocal of the volume the grain's membrane patch displaces
 // (SpecimenInMembrane): F . v dt is the work the water's stored energy pays. So it has no floor:
