@@ -33,7 +33,7 @@ TEST(ConfiningPressure, TypesTheOutermostFreeElementOfEachColumn) {
   p.add(Vec3(0.005, 0.002, 0.005), r, 2650);  // 0: column (0,0), lowest y
   p.add(Vec3(0.005, 0.0035, 0.005), r, 2650);  // 1: column (0,0), inside
   p.add(Vec3(0.005, 0.008, 0.005), r, 2650);  // 2: column (0,0), highest y
-  p.add(Vec3(0.015, 0.003, 0.005), r, 2650);  // 3: column (1,0), alone, on the lo half
+  p.add(Vec3(0.015, 0.0028, 0.005), r, 2650);  // 3: column (1,0), alone, nearer the lo side
   p.add(Vec3(0.015, 0.009, 0.015), r, 2650);  // 4: column (1,1), rigid plate: never a side
   p.add(Vec3(0.015, 0.001, 0.015), r, 2650);  // 5: column (1,1), lowest free
   p.add(Vec3(0.015, 0.004, 0.015), r, 2650);  // 6: column (1,1), highest free
@@ -50,7 +50,7 @@ TEST(ConfiningPressure, TypesTheOutermostFreeElementOfEachColumn) {
   EXPECT_EQ(p.type[6], ParticleType::SidePosY);
 
   // A grain pushed past the others in its column is no longer the outermost one; the next one
-  // in, 0.0005 m from the side's envelope (within a radius), is.
+  // in, 0.0007 m from the side's envelope (within a radius), is.
   p.position[0].y() = 0.006;
   cp.select_outermost(p, d);
   EXPECT_EQ(p.type[0], ParticleType::Free);
