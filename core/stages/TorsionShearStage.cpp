@@ -5,8 +5,8 @@
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 
 #include "core/boundaries/ConfiningPressure.hpp"
 #include "core/stages/ElementTyping.hpp"
@@ -89,7 +89,8 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
     throw std::invalid_argument("stage '" + stage.name + "': only " + std::to_string(typed.plate.size()) +
                                 " elements lie above the plate level, too few to cover the specimen; "
                                 "lower plate_level (now " + std::to_string(load.plate_level) + ")");
-  if (load.sides == Sides::Membrane) require_plate_over_every_patch(sim.particles(), d, typed.plate, 2 * d_max, "stage '" + stage.name + "'");
+  if (load.sides == Sides::Membrane)
+    require_plate_over_every_patch(sim.particles(), d, typed.plate, 2 * d_max, "stage '" + stage.name + "'");
 
   // Membrane sides are loaded by the cell pressure; in water the membrane also holds the pore
   // water in (SpecimenInMembrane), which pushes the side grains back (MembranePressure). The y
@@ -296,7 +297,9 @@ void run_torsion_shear_stage(StageRun& run, const StageSpec& stage, const Torsio
   const std::string key = stage.name + "/";
   if (envelope_start) {
     // How far in the sides moved over the stage, by the envelopes and, in water, by the volume
-    // the membrane displaced over the side area: the two agree if the membrane follows the sides.
+    // the membrane displaced over the side area. The envelope is a median over a rough
+    // surface's columns and moves as its grains rearrange: a rough check on the membrane's
+    // travel, not a measure of volume (docs/water.md, "Membrane sides").
     const double side_area = 2 * d.size().x() * specimen_height;
     run.diagnostics[key + "side_envelope_inward_travel_m"] =
         0.5 * ((cell_pressure->envelope_lo() - envelope_start->first) + (envelope_start->second - cell_pressure->envelope_hi()));
