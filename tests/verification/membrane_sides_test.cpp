@@ -22,7 +22,7 @@ double number(const ResultReader& r, const std::string& key) { return std::get<d
 
 // Measured over these two cycles (session 6, one thread): liquefied at 0.835 cycles, the stops'
 // share of Pc 0.037, the membrane in by 33 micrometres, water balance 5e-19 m^3. Bounds:
-// liquefaction within the two cycles; the stops below 10 % of Pc (between walls they carry all
+// liquefaction within the two cycles; the stops below 5 % of Pc (between walls they carry all
 // of it); the membrane's travel below 5 % of the smallest grain's diameter; the balance to
 // 1e-15 m^3 (the specimen's pore volume is about 3e-6 m^3). The envelope's travel is printed,
 // not bounded: a median over a rough surface's columns, it moved in by 164 micrometres over two
@@ -48,7 +48,7 @@ TEST(MembraneSides, TheMembraneHoldsTheWetStripAsItLiquefies) {
               "(membrane); water balance %.3g m^3\n",
               number(r, "shear/cycles_to_liquefaction"), wall_share, envelope, membrane, number(r, "water_residual_m3"));
   EXPECT_EQ(std::get<std::int64_t>(r.diagnostics().at("shear/liquefied")), 1);
-  EXPECT_LT(wall_share, 0.1);
+  EXPECT_LT(wall_share, 0.05);
   EXPECT_LT(std::abs(membrane), 0.05 * d_min);
   EXPECT_LT(std::abs(number(r, "water_residual_m3")), 1e-15);
   fs::remove_all(dir);

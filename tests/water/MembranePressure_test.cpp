@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -84,7 +85,11 @@ TEST(MembranePressure, APatchMovingInTakesPiRSquaredTimesItsTravelFromItsCell) {
     EXPECT_EQ(f.x(), 0.0);
     EXPECT_EQ(f.z(), 0.0);
   }
-  EXPECT_GT(membrane.added_stiffness(p), 0.0);
+  // The bound: columns of h / 2 put at most (2 + 1)^2 side grains on a cell's y face, so
+  // S = 9 pi r^2; equal grains give Ew pi r^2 S / PV_min.
+  double min_pore = cells.cell_volume();
+  for (std::size_t c = 0; c < cells.cell_count(); ++c) min_pore = std::min(min_pore, grid.pore_volume(c));
+  EXPECT_NEAR(membrane.added_stiffness(p), Ew * pi * r * r * 9 * pi * r * r / min_pore, 1e-12 * Ew * pi * r * r * 9 * pi * r * r / min_pore);
 
   // Off again, the cells hold their whole pore volume and keep their pressures.
   const double p_lo = grid.pressure(lo);
