@@ -22,3 +22,8 @@ liqdem_warnings(liqdem_service_bench)
 add_executable(liqdem_kernels_bench kernels_bench.cpp)
 target_link_libraries(liqdem_kernels_bench PRIVATE liqdem_bench_bed benchmark::benchmark)
 liqdem_warnings(liqdem_kernels_bench)
+
+# Real stages from the shipped examples (run_case) against the packing bench's rate for the same N.
+add_executable(liqdem_stage_bench stage_bench.cpp)
+target_link_libraries(liqdem_stage_bench PRIVATE liqdem_bench_bed CLI11::CLI11)
+liqdem_warnings(liqdem_stage_bench)

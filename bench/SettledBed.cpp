@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -35,7 +36,22 @@ Simulation make_simulation(const Bed& bed, int threads) {
   std::vector<PlaneWall> walls{PlaneWall("y_lo", lo, Vec3::UnitY()),
                                PlaneWall("y_hi", hi, -Vec3::UnitY()),
                                PlaneWall("base", lo, Vec3::UnitZ())};
-  return Simulation(bed.domain, bed.particles, peer_contact(), std::move(walls), s);
+  Simulation sim(bed.domain, bed.particles, peer_contact(), std::move(walls), s);
+  sim.prepare();
+  return sim;
+}
+
+BedTiming time_steps(const Bed& bed, int threads, long long steps) {
+  Simulation sim = make_simulation(bed, threads);
+  sim.run(200);  // lists built, history warmed, caches hot
+  const std::size_t builds = sim.neighbours().builds();
+  const std::clock_t cpu_start = std::clock();
+  const auto start = std::chrono::steady_clock::now();
+  sim.run(steps);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  const double particle_steps = static_cast<double>(bed.particles.size()) * steps;
+  return {particle_steps / s, particle_steps / cpu, sim.neighbours().builds() - builds};
 }
 
 namespace {

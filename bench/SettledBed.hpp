@@ -21,8 +21,17 @@ struct Bed {
 // The peers' contact parameters (restitution 0.5, friction 0.5, ks = kn).
 ContactParameters peer_contact();
 
-// The bed's box with walls y_lo, y_hi and base, the peers' step (kTimeStep) and skin.
+// The bed's box with walls y_lo, y_hi and base, the peers' step (kTimeStep) and skin, prepared.
 Simulation make_simulation(const Bed& bed, int threads);
+
+struct BedTiming {
+  double psps;         // particle-steps per second of wall time
+  double cpu_psps;     // per second of CPU time summed over threads: the figure load hardly moves
+  std::size_t builds;  // neighbour-list builds during the timed steps
+};
+
+// The packing bench's figure: `steps` timed steps on the bed after 200 to warm lists and caches.
+BedTiming time_steps(const Bed& bed, int threads, long long steps);
 
 // Deposited until the rms speed falls below kSettledVrms, cached in cache_dir as
 // settled_bed_<n>.bin so later runs time the same bed without depositing again.

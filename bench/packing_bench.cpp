@@ -5,9 +5,7 @@
 // --peers it runs LAMMPS and LIGGGHTS on the same case and prints the ratios.
 #include <CLI/CLI.hpp>
 
-#include <chrono>
 #include <cmath>
-#include <ctime>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -19,25 +17,6 @@ using namespace liqdem;
 using namespace liqdem::bench;
 
 namespace {
-
-struct Timing {
-  double psps;         // particle-steps per second of wall time
-  double cpu_psps;     // per second of CPU time summed over threads: the figure load hardly moves
-  std::size_t builds;  // neighbour-list builds during the timed steps
-};
-
-Timing time_steps(const Bed& bed, int threads, long long steps) {
-  Simulation sim = make_simulation(bed, threads);
-  sim.run(200);  // lists built, history warmed, caches hot
-  const std::size_t builds = sim.neighbours().builds();
-  const std::clock_t cpu_start = std::clock();
-  const auto start = std::chrono::steady_clock::now();
-  sim.run(steps);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-  const double particle_steps = static_cast<double>(bed.particles.size()) * steps;
-  return {particle_steps / s, particle_steps / cpu, sim.neighbours().builds() - builds};
-}
 
 // Runs bench/peers/run_peers.sh and collects its "peer=<code> N=<n> threads=<p> psps=<v>" lines.
 std::map<std::string, double> run_peers(const std::string& script, std::size_t n) {
@@ -88,7 +67,7 @@ int main(int argc, char** argv) {
   for (std::size_t n : sizes) {
     const Bed bed = tiles == 1 ? settled_bed(n, cache) : tiled_bed(n, tiles, cache);
     for (int threads : thread_counts) {
-      const Timing t = time_steps(bed, threads, steps);
+      const BedTiming t = time_steps(bed, threads, steps);
       ours[n][threads] = t.psps;
       std::printf("%8zu %8d %14.3e %10.2f %14.3e %8zu\n", n, threads, t.psps,
                   t.psps / ours[n][thread_counts.front()], t.cpu_psps, t.builds);

@@ -23,6 +23,8 @@ class ConfiningPressure : public StepModel {
   // column: edge of the (x, z) columns [m].
   ConfiningPressure(double pressure, double column);
   std::string name() const override { return "confining_pressure"; }
+  StepPhase phase() const override { return StepPhase::BoundaryLoad; }
+  bool runs_inside_parallel_region() const override { return true; }
   void add_forces(StepContext& ctx) override;
   double pressure() const { return pressure_; }
   void set_pressure(double pressure);

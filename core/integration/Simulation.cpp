@@ -27,8 +27,22 @@ Simulation::Simulation(Domain domain, ParticleArrays particles, const ContactPar
     throw std::invalid_argument("time_step_safety must lie in (0, 1]");
 }
 
-void Simulation::add_model(std::unique_ptr<StepModel> model) {
-  models_.push_back(std::move(model));
+ModelHandle Simulation::add_model(std::unique_ptr<StepModel> model) {
+  const StepPhase phase = model->phase();
+  const auto at = std::find_if(models_.begin(), models_.end(), [&](const auto& m) { return m->phase() > phase; });
+  const auto index = at - models_.begin();
+  models_.insert(at, std::move(model));
+  model_ids_.insert(model_ids_.begin() + index, next_model_id_);
+  prepared_ = false;
+  return {next_model_id_++};
+}
+
+void Simulation::remove_model(ModelHandle handle) {
+  const auto at = std::find(model_ids_.begin(), model_ids_.end(), handle.id);
+  if (at == model_ids_.end())
+    throw std::invalid_argument("simulation: no step model has handle " + std::to_string(handle.id));
+  models_.erase(models_.begin() + (at - model_ids_.begin()));
+  model_ids_.erase(at);
   prepared_ = false;
 }
 
@@ -84,12 +98,13 @@ void Simulation::set_time_step(double dt) {
   prepare();
 }
 
-double Simulation::time_step() {
-  if (!prepared_) prepare();
+double Simulation::time_step() const {
+  if (!prepared_) throw std::logic_error("simulation: the time step is known once prepare() has run on the current scene");
   return dt_;
 }
 
 void Simulation::prepare() {
+  if (prepared_) return;
   if (particles_.size() == 0) throw std::invalid_argument("simulation: the scene has no particles");
   const double limit = stable_time_step();
   if (settings_.time_step > 0) {
@@ -365,8 +380,10 @@ void Simulation::add_contact_forces(double shear_dt) {
   sum_wall_forces();
 }
 
-void Simulation::run_contact_steps(long long steps) {
+void Simulation::run_fused_steps(long long steps) {
   const double h = 0.5 * dt_;
+  // Groups and models need every force of the step before the closing kick.
+  const bool grouped = !groups_.empty(), serial_part = grouped || !models_.empty();
   long long done = 0;
   bool drifted = false;  // the current step has drifted but has no forces yet (list rebuilt)
   while (done < steps) {
@@ -381,6 +398,10 @@ void Simulation::run_contact_steps(long long steps) {
         if (drift) {
 #pragma omp masked
           begin_step_bookkeeping();
+          // The drift of a group's members reads the velocity the bookkeeping just gave it.
+          if (grouped) {
+#pragma omp barrier
+          }
           for (int t = first_range; t < loop_threads_; t += stride) range_max_d2_[t] = kick_drift_range(t);
 #pragma omp barrier
           // Every thread reads the same maxima, so all leave together.
@@ -389,16 +410,36 @@ void Simulation::run_contact_steps(long long steps) {
         drift = true;
         for (int t = first_range; t < loop_threads_; t += stride) add_range_contact_forces(t, dt_);
 #pragma omp barrier
-        for (int t = first_range; t < loop_threads_; t += stride) {
-          add_spills(t);
-          for (std::size_t i = thread_begin_[t]; i < thread_begin_[t + 1]; ++i) close_kick(i, h);
+        if (serial_part) {
+          for (int t = first_range; t < loop_threads_; t += stride) add_spills(t);
+#pragma omp barrier
+#pragma omp masked
+          {
+            // In the order of the per-step loop (run_steps_in_own_regions), for the same bits.
+            sum_wall_forces();
+            if (!models_.empty()) add_model_forces();
+            sum_group_forces();
+            advance_group_velocities(h, time_);
+          }
+#pragma omp barrier
+          for (int t = first_range; t < loop_threads_; t += stride)
+            for (std::size_t i = thread_begin_[t]; i < thread_begin_[t + 1]; ++i) close_kick(i, h);
+        } else {
+          for (int t = first_range; t < loop_threads_; t += stride) {
+            add_spills(t);
+            for (std::size_t i = thread_begin_[t]; i < thread_begin_[t + 1]; ++i) close_kick(i, h);
+          }
         }
         // The spills read here are next written after the next step's drift barrier.
 #pragma omp masked
         {
-          sum_wall_forces();
+          if (!serial_part) sum_wall_forces();
           work_.end_step(groups_, walls_, dt_);
           ++steps_;
+        }
+        // The next bookkeeping changes the groups' velocities, which the closing kick reads.
+        if (grouped) {
+#pragma omp barrier
         }
         if (++s == steps) break;
       }
@@ -439,34 +480,41 @@ void Simulation::finish_kick() {
   for (std::size_t i = 0; i < n; ++i) close_kick(i, h);
 }
 
-void Simulation::step() { run(1); }
+void Simulation::add_model_forces() {
+  // The work meter copies every force around the models; a step on which none of them adds one
+  // (the water between its updates) needs no copy.
+  const bool acting =
+      std::any_of(models_.begin(), models_.end(), [](const auto& m) { return m->adds_forces_this_step(); });
+  if (acting) work_.save_forces(particles_);
+  StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
+  for (auto& m : models_) m->add_forces(ctx);
+  if (acting)
+    work_.add_model_work(particles_, dt_);
+  else
+    work_.add_idle_model_work(particles_, dt_);
+}
 
-void Simulation::run(long long steps) {
-  if (!prepared_) prepare();
-  if (models_.empty() && groups_.empty()) {
-    run_contact_steps(steps);
-    return;
-  }
+void Simulation::run_steps_in_own_regions(long long steps) {
   for (long long s = 0; s < steps; ++s) {
     kick_drift();
     add_contact_forces(dt_);
-    if (!models_.empty()) {
-      // The work meter copies every force around the models; a step on which none of them adds
-      // one (the water between its updates) needs no copy.
-      const bool acting =
-          std::any_of(models_.begin(), models_.end(), [](const auto& m) { return m->adds_forces_this_step(); });
-      if (acting) work_.save_forces(particles_);
-      StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
-      for (auto& m : models_) m->add_forces(ctx);
-      if (acting)
-        work_.add_model_work(particles_, dt_);
-      else
-        work_.add_idle_model_work(particles_, dt_);
-    }
+    if (!models_.empty()) add_model_forces();
     finish_kick();
     work_.end_step(groups_, walls_, dt_);
     ++steps_;
   }
+}
+
+void Simulation::run(long long steps) {
+  if (!prepared_)
+    throw std::logic_error("simulation: the scene changed since it was prepared; call prepare() before stepping");
+  const bool fused = loop_threads_ == 1 || std::all_of(models_.begin(), models_.end(), [](const auto& m) {
+                       return m->runs_inside_parallel_region();
+                     });
+  if (fused)
+    run_fused_steps(steps);
+  else
+    run_steps_in_own_regions(steps);
 }
 
 ContactHistory Simulation::contact_history() const {

@@ -10,6 +10,7 @@
 #include "core/geometry/Domain.hpp"
 #include "core/geometry/ParticleArrays.hpp"
 #include "core/integration/ExternalWork.hpp"
+#include "core/integration/StableTimeStep.hpp"
 #include "core/step/StepModel.hpp"
 
 namespace liqdem {
@@ -18,7 +19,7 @@ struct SimulationSettings {
   Vec3 gravity{0.0, 0.0, -9.81};
   double neighbour_skin = 0;       // m; 0 picks 0.2 x the mean particle diameter
   double time_step = 0;            // s; 0 picks time_step_safety x the stable limit
-  double time_step_safety = 0.5;   // fraction of the stable limit used by default
+  double time_step_safety = kDefaultTimeStepSafety;  // fraction of the stable limit used by default
   int threads = 0;                 // 0: OpenMP's default
 };
 
@@ -37,31 +38,52 @@ struct EnergyBudget {
   double total() const { return translational + rotational + gravitational + elastic; }
 };
 
+// A step model's place in the loop, for removing it (Simulation::remove_model).
+struct ModelHandle {
+  std::uint64_t id = 0;
+};
+
 // The DEM step loop: velocity Verlet over spheres, Cundall contacts between neighbour-listed
 // pairs and with plane walls, rigid groups, and whatever StepModels the scene declared. Parts a
 // scene does not have (walls, groups, water) cost nothing.
+//
+// Its life: construct, set the scene up (models, groups, walls, contact law), prepare(), then
+// run. A change the simulation sees (a model or group added or removed, the walls, the contact
+// law, the time step, a contact history) leaves it unprepared, and run() refuses to step until
+// prepare() is called again; a change to a model's own parameters it cannot see, so whoever
+// makes one calls model_parameters_changed().
 class Simulation {
  public:
   Simulation(Domain domain, ParticleArrays particles, const ContactParameters& contact,
              std::vector<PlaneWall> walls, SimulationSettings settings);
 
-  void add_model(std::unique_ptr<StepModel> model);
-  // Call after changing a model's parameters (a stage's water): the stable time step and, when
-  // it is the default, the step itself are worked out again before the next step.
-  void models_changed() { prepared_ = false; }
+  // The loop calls models by phase (StepPhase), and within a phase in the order they were added.
+  ModelHandle add_model(std::unique_ptr<StepModel> model);
+  void remove_model(ModelHandle handle);  // std::invalid_argument for a handle not in the loop
+  // Say so after changing a model's parameters (a stage's water): the next prepare() works the
+  // stable step and, when it is the default, the step itself out again.
+  void model_parameters_changed() { prepared_ = false; }
   std::size_t add_group(RigidGroup group);
   void remove_groups();
   void remove_walls();
   void set_contact_parameters(const ContactParameters& contact);
 
+  // Works out the stable and the actual step, lists the neighbours and, on the first call,
+  // evaluates the starting forces; does nothing when nothing changed since the last call.
+  // Throws std::invalid_argument for a requested step above the stable limit.
+  void prepare();
+  bool prepared() const { return prepared_; }
   // Explicit stable limit for the current particles, contacts and models (docs/contact.md).
   double stable_time_step() const;
-  // Requests a step; 0 restores the default. Refused (std::invalid_argument naming the limit)
-  // when above the stable limit.
+  // Requests a step and prepares for it; 0 restores the default. Refused (std::invalid_argument
+  // naming the limit) when above the stable limit.
   void set_time_step(double dt);
-  double time_step();
+  double time_step() const;  // std::logic_error when not prepared
 
-  void step();
+  // Steps of a prepared simulation (std::logic_error otherwise). A run of several steps keeps one
+  // OpenMP parallel region open (left only to rebuild the neighbour list) unless a model cannot
+  // run inside it (StepModel::runs_inside_parallel_region) and the run uses several threads.
+  void step() { run(1); }
   void run(long long steps);
 
   // Continues a run from a restart state: its clock, and the forces the particles carry are
@@ -81,7 +103,8 @@ class Simulation {
   std::vector<PlaneWall>& walls() { return walls_; }
   const std::vector<PlaneWall>& walls() const { return walls_; }
   std::vector<RigidGroup>& groups() { return groups_; }
-  std::vector<std::unique_ptr<StepModel>>& models() { return models_; }
+  // In the order the loop calls them.
+  const std::vector<std::unique_ptr<StepModel>>& models() const { return models_; }
   const NeighbourList& neighbours() const { return neighbours_; }
   const ContactLaw& contact_law() const { return contact_; }
   const Vec3& gravity() const { return settings_.gravity; }
@@ -107,7 +130,6 @@ class Simulation {
   double max_overlap_ratio() const { return deepest_overlap().ratio; }
 
  private:
-  void prepare();
   // Work meter, rigid groups' half kick, clock and wall motion at the start of a step.
   void begin_step_bookkeeping();
   // Half kick and drift of thread t's range; returns its largest squared displacement since the
@@ -118,16 +140,20 @@ class Simulation {
   // Contact forces on the current state; the shear springs advance by shear_dt x tangential
   // velocity.
   void add_contact_forces(double shear_dt);
+  // The models' forces, metered as the work they do.
+  void add_model_forces();
   // Pairs i < j and walls for the particles of thread t's range: forces within the range go to
   // the particles, reactions on later particles to the thread's spill.
   void add_range_contact_forces(int t, double shear_dt);
   void add_spills(int t);  // earlier threads' reactions on thread t's range, in thread order
   void sum_wall_forces();
-  // Steps with nothing but contacts (no models, no groups) in one parallel region: each thread
-  // kicks, drifts and pushes its own range, so a step costs two barriers instead of two regions'
-  // fork and join (which cost far more on a loaded machine). The region is left only to rebuild
-  // the neighbour list.
-  void run_contact_steps(long long steps);
+  // Steps in one parallel region: each thread kicks, drifts and pushes its own range, so a step
+  // costs two barriers instead of three regions' fork and join (which cost far more on a loaded
+  // machine). Groups and models run on one thread between the forces and the closing kick, two
+  // barriers more. The region is left only to rebuild the neighbour list.
+  void run_fused_steps(long long steps);
+  // Steps each opening its own regions, for models whose loops are parallel themselves.
+  void run_steps_in_own_regions(long long steps);
   void close_kick(std::size_t i, double h);
 
   // Calls f(i, j, overlap, shear) for every touching pair and, with j == kWall, every particle
@@ -168,6 +194,8 @@ class Simulation {
   NeighbourList neighbours_;
   std::vector<RigidGroup> groups_;
   std::vector<std::unique_ptr<StepModel>> models_;
+  std::vector<std::uint64_t> model_ids_;  // models_[i]'s handle
+  std::uint64_t next_model_id_ = 1;
 
   static constexpr std::size_t kParallelParticles = 2048;
   static constexpr std::uint32_t kSiftChunk = 32;  // list entries sifted for contact at once

@@ -19,6 +19,7 @@
 #include "core/geometry/LatticePacking.hpp"
 #include "core/geometry/LogNormalRadii.hpp"
 #include "core/geometry/Vec3.hpp"
+#include "core/integration/StableTimeStep.hpp"
 #include "core/scene/CaseValidation.hpp"
 #include "core/water/PoreWaterGrid.hpp"  // DomainFace (JSON: x_lo ... base, top), WaterUpdate
 
@@ -93,7 +94,7 @@ struct WallSpec {
 
 struct TimeStepSpec {
   std::optional<double> value;  // s; refused by the run when above the stable limit
-  double safety_factor = 0.5;   // used when value is absent: dt = safety_factor x stable limit
+  double safety_factor = kDefaultTimeStepSafety;  // used when value is absent: dt = safety_factor x stable limit
 };
 
 struct SceneSpec {

@@ -14,6 +14,8 @@ class BoilingStage {
   // Throws std::invalid_argument for a dry case.
   BoilingStage(StageRun& run, const StageSpec& spec, const BoilingLoading& loading);
   SeriesProbe probe() { return {}; }
+  // Every step: the source's peak and mean driving pressure are taken over all of them.
+  bool due(double) const { return true; }
   bool after_step(double stage_time);
   BoilingResult finish(double ran);
 

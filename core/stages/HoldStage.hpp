@@ -9,6 +9,7 @@ class HoldStage {
  public:
   HoldStage(StageRun&, const StageSpec&, const HoldLoading&) {}
   SeriesProbe probe() { return {}; }
+  bool due(double) const { return false; }
   bool after_step(double) { return false; }
   HoldResult finish(double ran) { return {ran}; }
 };

@@ -35,7 +35,7 @@ PackingStage::PackingStage(StageRun& run, const StageSpec& spec, const PackingLo
 }
 
 bool PackingStage::after_step(double stage_time) {
-  if (!settle_ || stage_time < next_check_) return false;
+  if (!due(stage_time)) return false;
   next_check_ += settle_->check_interval;
   quiet_checks_ = settling_measure(run_.sim) < settle_->kinetic_energy_ratio ? quiet_checks_ + 1 : 0;
   settled_ = quiet_checks_ >= 2;

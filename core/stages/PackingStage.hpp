@@ -13,6 +13,8 @@ class PackingStage {
  public:
   PackingStage(StageRun& run, const StageSpec& spec, const PackingLoading& loading);
   SeriesProbe probe() { return {}; }
+  // The settling checks, every check_interval from min_time.
+  bool due(double stage_time) const { return settle_ && stage_time >= next_check_; }
   bool after_step(double stage_time);
   // Throws std::runtime_error when the packed porosity lies outside the expected range.
   PackingResult finish(double ran);

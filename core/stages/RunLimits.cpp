@@ -77,8 +77,9 @@ void refuse_beyond_limits(const CaseDescription& c, RunnableScene& scene) {
     const std::optional<WaterSpec> w = scene.water ? stage_water(c, stage) : std::nullopt;
     if (w) {
       apply_stage_water(*scene.water, *w);
-      sim.models_changed();
+      sim.model_parameters_changed();
     }
+    sim.prepare();
     const double dt = sim.time_step();
     steps += stage.end.time / dt;
     if (steps > kMaxRunSteps) {
@@ -96,7 +97,7 @@ void refuse_beyond_limits(const CaseDescription& c, RunnableScene& scene) {
   }
   if (scene.water) {
     apply_stage_water(*scene.water, *c.scene.water);
-    sim.models_changed();
+    sim.model_parameters_changed();
   }
 }
 

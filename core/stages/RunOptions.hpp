@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace liqdem {
 
@@ -25,11 +26,23 @@ struct RunOptions {
   int threads = 0;                                    // 0: OpenMP default
 };
 
+// What one stage took: its steps and their wall time, set-up and finish included.
+struct StageTiming {
+  std::string name;
+  long long steps = 0;
+  double wall_seconds = 0.0;
+  std::size_t particles = 0;
+  double particle_steps_per_second() const {
+    return wall_seconds > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / wall_seconds : 0.0;
+  }
+};
+
 struct RunSummary {
   double wall_seconds = 0.0;
   long long steps = 0;
   double particle_steps_per_second = 0.0;
   bool liquefied = false;
+  std::vector<StageTiming> stages;  // in the case's order (a staged case; empty for an analytical one)
 };
 
 // Thrown by a run when RunOptions::cancel was set.

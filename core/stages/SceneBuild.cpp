@@ -86,12 +86,14 @@ void apply_stage_water(PoreWaterCoupling& water, const WaterSpec& spec) {
   water.set_coupling_interval(spec.coupling_interval);
 }
 
+bool source_on(const CellSource& s, double t) { return t >= s.start_time && t < s.end_time; }
+
 void apply_water_sources(PoreWaterCoupling& water, const std::vector<CellSource>& sources,
                          double t) {
   PoreWaterGrid& grid = water.grid();
   for (const CellSource& s : sources) {
     const std::size_t cell = grid.cells().index(s.cell[0], s.cell[1], s.cell[2]);
-    const bool on = t >= s.start_time && t < s.end_time;
+    const bool on = source_on(s, t);
     if (const auto* rate = std::get_if<InflowRate>(&s.drive)) {
       grid.set_inflow(cell, on ? rate->value : 0.0);
     } else if (on) {

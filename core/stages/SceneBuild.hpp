@@ -22,6 +22,9 @@ RunnableScene build_scene(const CaseDescription& c, const RestartState* start, i
 // The stage's water parameters and drained faces (the scene's with the stage's replacements).
 void apply_stage_water(PoreWaterCoupling& water, const WaterSpec& spec);
 
+// Whether a source is on at time_since_origin: start <= time - origin < end.
+bool source_on(const CellSource& source, double time_since_origin);
+
 // Turns each source on while start <= time - origin < end, off otherwise.
 void apply_water_sources(PoreWaterCoupling& water, const std::vector<CellSource>& sources,
                          double time_since_origin);

@@ -7,9 +7,14 @@
 //    public:
 //     XStage(StageRun& run, const StageSpec& spec, const XLoading& loading);  // set up
 //     SeriesProbe probe();                 // the series only this stage can record ({} for none)
+//     bool due(double stage_time) const;   // whether after_step must see the step reaching it
 //     bool after_step(double stage_time);  // observes a step; true when the stage's end came
 //     XResult finish(double ran);          // tears down; ran: the simulated time it ran
 //   };
+//
+// Between the steps a stage (or a record, or a health check) must see, the simulation runs
+// without stopping, so a stage states its next event honestly: one whose after_step integrates
+// or checks something every step says due() always.
 //
 // StageTable.cpp picks the class by the loading's type; a loading without one does not compile.
 #include "core/stages/StageRun.hpp"
@@ -22,7 +27,8 @@ auto run_stage_object(StageRun& run, const StageSpec& spec, const Loading& loadi
   S stage(run, spec, loading);
   StageRecorder recorder(run, spec, stage.probe());
   const double ran = run_stage_steps(run, recorder, spec.end.time,
-                                     [&](double stage_time) { return stage.after_step(stage_time); });
+                                     {[&](double stage_time) { return stage.due(stage_time); },
+                                      [&](double stage_time) { return stage.after_step(stage_time); }});
   return stage.finish(ran);
 }
 

@@ -96,10 +96,19 @@ std::vector<double> StageRecorder::series_value(Series s) const {
   }
 }
 
+bool StageRecorder::series_due(double stage_time) const { return stage_time + 1e-12 >= next_sample_; }
+
+bool StageRecorder::snapshot_due(double stage_time) const {
+  if (!stage_.records.snapshots) return false;
+  const SnapshotSpec& snap = *stage_.records.snapshots;
+  if (snap.interval) return stage_time + 1e-12 >= next_snapshot_time_;
+  return next_snapshot_ < snap.times.size() && stage_time + 1e-12 >= snap.times[next_snapshot_];
+}
+
 void StageRecorder::sample(double stage_time) {
   const RecordSpec& rec = stage_.records;
   const double t = run_.sim.time();
-  if (stage_time + 1e-12 >= next_sample_) {
+  if (series_due(stage_time)) {
     next_sample_ += rec.interval;
     for (Series s : rec.series) {
       const std::vector<double> v = series_value(s);
@@ -116,38 +125,61 @@ void StageRecorder::sample(double stage_time) {
       }
     }
   }
-  if (!rec.snapshots) return;
-  const SnapshotSpec& snap = *rec.snapshots;
-  if (snap.interval) {
-    if (stage_time + 1e-12 >= next_snapshot_time_) {
-      run_.out.write_snapshot(run_.sim.time(), run_.sim.particles(), snapshot_subset_, stage_.name);
-      next_snapshot_time_ += *snap.interval;
-    }
-  } else if (next_snapshot_ < snap.times.size() && stage_time + 1e-12 >= snap.times[next_snapshot_]) {
-    run_.out.write_snapshot(run_.sim.time(), run_.sim.particles(), snapshot_subset_, stage_.name);
+  if (!snapshot_due(stage_time)) return;
+  run_.out.write_snapshot(run_.sim.time(), run_.sim.particles(), snapshot_subset_, stage_.name);
+  if (rec.snapshots->interval)
+    next_snapshot_time_ += *rec.snapshots->interval;
+  else
     ++next_snapshot_;
-  }
 }
 
-double run_stage_steps(StageRun& run, StageRecorder& recorder, double duration,
-                       const std::function<bool(double)>& after_step) {
+namespace {
+
+// Whether each of the run's water sources is on at `time`.
+std::vector<char> sources_on(const StageRun& run, double time) {
+  std::vector<char> on;
+  for (const StageRun::TimedSources& s : run.sources)
+    for (const CellSource& c : s.sources) on.push_back(source_on(c, time - s.origin));
+  return on;
+}
+
+}  // namespace
+
+double run_stage_steps(StageRun& run, StageRecorder& recorder, double duration, const StageEvents& stage) {
   Simulation& sim = run.sim;
+  sim.prepare();
   const double start = sim.time();
   const double dt = sim.time_step();
   recorder.sample(0.0);
   // Step counts rather than accumulated time decide the end, so a stage's length does not
   // depend on round-off in the sum of steps.
   const long long steps = static_cast<long long>(std::ceil(duration / dt - 1e-9));
-  for (long long n = 1; n <= steps; ++n) {
+  const auto due = [&](long long n, double elapsed) {
+    return n == steps || n % kHealthCheckInterval == 0 || recorder.due(elapsed) || stage.due(elapsed);
+  };
+  for (long long n = 0; n < steps;) {
+    // The steps up to the next one that something must see: a record, a health check, the
+    // stage's after_step, the end, or (before it) a water source switching. The clock is summed
+    // here as the simulation sums it (time += dt each step), so the events fall on the steps
+    // they fell on when the stage stepped one at a time.
+    const std::vector<char> on = run.water ? sources_on(run, sim.time()) : std::vector<char>{};
     if (run.water)
       for (const StageRun::TimedSources& s : run.sources)
         apply_water_sources(*run.water, s.sources, sim.time() - s.origin);
-    sim.step();
+    long long k = 0;
+    for (double t = sim.time();;) {
+      if (k > 0 && run.water && sources_on(run, t) != on) break;
+      ++k;
+      t += dt;
+      if (due(n + k, t - start)) break;
+    }
+    sim.run(k);
+    n += k;
     const double elapsed = sim.time() - start;
     recorder.sample(elapsed);
     if (n % kHealthCheckInterval == 0) check_run_health(sim);
     run.progress.update(elapsed, sim.steps_done(), sim.particles().size());
-    if (after_step && after_step(elapsed)) break;
+    if (stage.due(elapsed) && stage.after_step(elapsed)) break;
   }
   check_run_health(sim);
   return sim.time() - start;

@@ -37,8 +37,11 @@ class StageRecorder {
  public:
   StageRecorder(StageRun& run, const StageSpec& stage, SeriesProbe stage_probe = {});
   void sample(double stage_time);  // records whatever is due at this stage time
+  bool due(double stage_time) const { return series_due(stage_time) || snapshot_due(stage_time); }
 
  private:
+  bool series_due(double stage_time) const;    // the series and cell series
+  bool snapshot_due(double stage_time) const;
   std::vector<double> series_value(Series s) const;
 
   StageRun& run_;
@@ -51,11 +54,19 @@ class StageRecorder {
   double next_snapshot_time_ = 0;  // for SnapshotSpec::interval
 };
 
-// Steps the simulation for at most `duration` of simulated time, sampling records, checking the
-// run's health and reporting progress; `after_step` returns true to end the stage early.
+// What a stage sees of its steps: `due` says whether it must see the step that reaches a stage
+// time (a check, a load change, a cycle's start), `after_step` sees it and returns true to end the
+// stage early.
+struct StageEvents {
+  std::function<bool(double stage_time)> due;
+  std::function<bool(double stage_time)> after_step;
+};
+
+// Prepares the simulation and steps it for at most `duration` of simulated time, sampling
+// records, checking the run's health every 100 steps and reporting progress.
+// Between the steps something must see, the simulation runs without stopping (Simulation::run).
 // Returns the simulated time the stage ran.
-double run_stage_steps(StageRun& run, StageRecorder& recorder, double duration,
-                       const std::function<bool(double stage_time)>& after_step = {});
+double run_stage_steps(StageRun& run, StageRecorder& recorder, double duration, const StageEvents& stage);
 
 // The series every stage can record.
 double kinetic_energy(const ParticleArrays& p);

@@ -22,7 +22,7 @@ StageOutcome run_stage_with_water(StageRun& run, const StageSpec& stage) {
   if (run.water)
     if (auto w = stage_water(run.description, stage)) {
       apply_stage_water(*run.water, *w);
-      run.sim.models_changed();
+      run.sim.model_parameters_changed();
     }
   StageOutcome outcome{stage.name, run_stage(run, stage), std::nullopt};
   if (run.water) outcome.water = end_stage_water(run);
@@ -64,9 +64,15 @@ RunSummary run_staged_case(const CaseDescription& c, const nlohmann::json& case_
 
   std::map<std::string, AttributeValue> diagnostics;
   bool liquefied = false;
+  std::vector<StageTiming> timings;
   for (const StageSpec& stage : c.stages) {
     progress.begin_stage(stage.name, stage.end.time);
+    const auto stage_start = std::chrono::steady_clock::now();
+    const long long stage_steps = sim.steps_done();
     const StageOutcome outcome = run_stage_with_water(run, stage);
+    timings.push_back({stage.name, sim.steps_done() - stage_steps,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count(),
+                       sim.particles().size()});
     progress.end_stage();
     out.flush();
     add_stage_diagnostics(outcome, diagnostics);
@@ -80,6 +86,7 @@ RunSummary run_staged_case(const CaseDescription& c, const nlohmann::json& case_
   summary.steps = sim.steps_done() - steps_before;
   summary.particle_steps_per_second = wall > 0 ? summary.steps * static_cast<double>(sim.particles().size()) / wall : 0;
   summary.liquefied = liquefied;
+  summary.stages = std::move(timings);
   progress.finish(sim.steps_done(), sim.particles().size());
 
   out.write_final_state(final_state(sim, scene.water));
@@ -88,6 +95,8 @@ RunSummary run_staged_case(const CaseDescription& c, const nlohmann::json& case_
   diagnostics["particles"] = static_cast<std::int64_t>(sim.particles().size());
   diagnostics["particle_steps_per_second"] = summary.particle_steps_per_second;
   diagnostics["threads"] = static_cast<std::int64_t>(sim.threads());
+  // The step of the scene as the last stage left it (a torsion stage takes its models with it).
+  sim.prepare();
   diagnostics["dt_s"] = sim.time_step();
   diagnostics["dt_limit_s"] = sim.stable_time_step();
   diagnostics["simulated_time_s"] = sim.time();

@@ -49,12 +49,12 @@ TorsionShearStage::TorsionShearStage(StageRun& run, const StageSpec& spec, const
     const double column = std::sqrt(std::numbers::pi) * sorted[sorted.size() / 2];
     auto confining = std::make_unique<ConfiningPressure>(0.0, column);
     cell_pressure_ = confining.get();
-    sim.add_model(std::move(confining));
+    stage_models_.push_back(sim.add_model(std::move(confining)));
     if (run.water) {
       run.water->grid().enclose_in_membrane();
       auto membrane = std::make_unique<MembranePressure>(run.water->grid(), column);
       membrane_pressure_ = membrane.get();
-      sim.add_model(std::move(membrane));
+      stage_models_.push_back(sim.add_model(std::move(membrane)));
     }
   }
 
@@ -89,7 +89,7 @@ TorsionShearStage::TorsionShearStage(StageRun& run, const StageSpec& spec, const
     run.water->grid().set_drained(DomainFace::ZHigh, true);
     auto model = std::make_unique<CapPressure>(run.water->grid(), specimen_.cap, specimen_.typed.plate);
     cap_pressure_ = model.get();
-    sim.add_model(std::move(model));
+    stage_models_.push_back(sim.add_model(std::move(model)));
   }
 
   // With membrane sides the y walls are stops: how much of Pc they take over the cycles tells
@@ -100,6 +100,7 @@ TorsionShearStage::TorsionShearStage(StageRun& run, const StageSpec& spec, const
   run.out.declare_series(state_series_, {{"cycle", "1"}, {"interior_porosity", "1"}, {"coordination_number", "1"},
                                          {"fabric_anisotropy", "1"}});
   // The step for the stage, with its models in place: the plate's motion integrates with it.
+  sim.prepare();
   dt_ = sim.time_step();
 }
 
@@ -253,10 +254,7 @@ TorsionShearResult TorsionShearStage::finish(double ran) {
     }
   }
   // The stage's boundary models end with it; a later stage declares its own.
-  std::erase_if(sim.models(), [&](const std::unique_ptr<StepModel>& m) {
-    return m.get() == cell_pressure_ || m.get() == membrane_pressure_ || m.get() == cap_pressure_;
-  });
-  sim.models_changed();
+  for (ModelHandle m : stage_models_) sim.remove_model(m);
   if (run_.water) {
     run_.water->grid().clear_seals();
     for (std::size_t c : reservoir_) run_.water->grid().clear_prescribed_pressure(c);

@@ -29,6 +29,9 @@ class TorsionShearStage {
  public:
   TorsionShearStage(StageRun& run, const StageSpec& spec, const TorsionShearLoading& loading);
   SeriesProbe probe();
+  // Every step: the plate's travel and the loads' ramps are integrated step by step, and the
+  // liquefaction detector and the stops' load fraction look at every step of the cycles.
+  bool due(double) const { return true; }
   bool after_step(double stage_time);
   TorsionShearResult finish(double ran);
 
@@ -50,6 +53,7 @@ class TorsionShearStage {
   ConfiningPressure* cell_pressure_ = nullptr;
   MembranePressure* membrane_pressure_ = nullptr;
   CapPressure* cap_pressure_ = nullptr;
+  std::vector<ModelHandle> stage_models_;  // the three above that exist, removed at the finish
   std::size_t plate_group_ = 0;
   double plate_mass_ = 0;
   Vec3 plate_start_ = Vec3::Zero();

@@ -92,6 +92,7 @@ ImpactErrors impact_errors(double restitution, int steps_per_contact) {
   s.threads = 1;
   s.time_step = exact.duration_omega / omega / steps_per_contact;
   Simulation sim(Domain{Vec3(-1, -1, -1), Vec3(1, 1, 1), false}, std::move(p), direct(kn, 0.5, zeta, 0.0), {}, s);
+  sim.prepare();
   const double cn = 2 * zeta * std::sqrt(meff * kn);
   auto force = [&] {
     const ParticleArrays& q = sim.particles();
@@ -120,8 +121,10 @@ Simulation sphere_on_floor(double zeta, double mu, double time_step_safety) {
   s.threads = 1;
   s.time_step_safety = time_step_safety;
   std::vector<PlaneWall> walls{PlaneWall("base", Vec3::Zero(), Vec3::UnitZ())};
-  return Simulation(Domain{Vec3(-1, -1, 0), Vec3(1, 1, 1), false}, std::move(p), direct(kKn, 0.8, zeta, mu),
-                    std::move(walls), s);
+  Simulation sim(Domain{Vec3(-1, -1, 0), Vec3(1, 1, 1), false}, std::move(p), direct(kKn, 0.8, zeta, mu),
+                 std::move(walls), s);
+  sim.prepare();
+  return sim;
 }
 
 AnalyticalComparison static_overlap(double damped_periods, double time_step_safety) {
@@ -179,6 +182,7 @@ ChainRun chain_wave(int axis, double pulse_length) {
   };
   sim.add_group(driver);
   sim.add_group(RigidGroup::fixed("far end", {kN - 1}));
+  sim.prepare();
 
   PeakClock at_a, at_b;
   const double t_end = (kStationB + 0.875 * pulse_length) / omega;
@@ -201,6 +205,7 @@ EnergyDrift energy_drift(double time_step_safety, long long steps) {
   Simulation sim(Domain{lo, hi, false}, random_gas(5, lo, hi, 1.5e-3, 0.3, 7), direct(1e4, 0.8, 0.0, 0.0),
                  closed_box(lo, hi), s);
   const double e0 = sim.energy().total();
+  sim.prepare();
   double worst = 0;
   for (long long done = 0; done < steps; done += 1000) {
     sim.run(1000);

@@ -17,10 +17,10 @@ ImpactErrors impact_errors(double restitution, int steps_per_contact);
 
 // One sphere (r 1 mm, kn 1e4 N/m) on a frictional floor under gravity, with damping ratio zeta;
 // Direct stiffness, so time_step_safety is the fraction of the stable limit the run uses.
-Simulation sphere_on_floor(double zeta, double mu, double time_step_safety = 0.5);
+Simulation sphere_on_floor(double zeta, double mu, double time_step_safety = kDefaultTimeStepSafety);
 
 // The overlap (m) after `damped_periods` periods of settling against the static m g / kn.
-AnalyticalComparison static_overlap(double damped_periods, double time_step_safety = 0.5);
+AnalyticalComparison static_overlap(double damped_periods, double time_step_safety = kDefaultTimeStepSafety);
 
 // A settled sphere set sliding at v0 without spin on a floor with friction mu rolls at 5/7 v0
 // (I = 2/5 m r^2). After three slip times 2 v0 / (7 mu g): v / v0 against 5/7 and the contact

@@ -50,6 +50,8 @@ class ViscousDamping : public StepModel {
  public:
   explicit ViscousDamping(double alpha) : alpha_(alpha) {}
   std::string name() const override { return "test_damping"; }
+  StepPhase phase() const override { return StepPhase::Body; }
+  bool runs_inside_parallel_region() const override { return true; }
   void add_forces(StepContext& ctx) override {
     ParticleArrays& p = ctx.particles;
     for (std::size_t i = 0; i < p.size(); ++i) p.force[i] -= alpha_ * p.mass[i] * p.velocity[i];
@@ -127,6 +129,7 @@ PlateBed plate_bed(ParticleArrays particles) {
 const Preloaded& preloaded() {
   static const Preloaded state = [] {
     PlateBed b = plate_bed(cubic_bed(kLayers));
+    b.sim->prepare();
     b.sim->run(2 * kSettle);
     Preloaded s{b.sim->particles(), b.sim->contact_history()};
     std::fill(s.particles.group.begin(), s.particles.group.end(), -1);
@@ -142,6 +145,7 @@ PlateBed continue_preloaded(std::unique_ptr<PoreWaterCoupling> water) {
     b.water = water.get();
     b.sim->add_model(std::move(water));
   }
+  b.sim->prepare();
   return b;
 }
 
@@ -248,6 +252,7 @@ Heave upward_seepage_heave(SeepageForceForm form) {
   const double n = 1 - 25 * kBedLayers * (pi / 6 * kD * kD * kD) / (kArea * L);
   const double i_c = critical_hydraulic_gradient(Gs, n);
   auto sim = column(cubic_bed(kBedLayers), g, kDamping);
+  sim->prepare();
   sim->run(kSettle);  // settle under gravity before the water comes in
   Domain d;
   d.hi = Vec3(kCell, kCell, kGridTop);
@@ -258,6 +263,7 @@ Heave upward_seepage_heave(SeepageForceForm form) {
   auto model = std::make_unique<PoreWaterCoupling>(std::move(grid), PoreWaterCouplingOptions{form});
   PoreWaterCoupling* water = model.get();
   sim->add_model(std::move(model));
+  sim->prepare();
   const PlaneWall& base = sim->walls()[2];
   const double expected = form == SeepageForceForm::BedVolume ? i_c : Gs - 1;
   // Pressure that makes the mean gradient across the bed i: the steady profile is linear from
@@ -343,8 +349,10 @@ const SettledRandomBed& settled_random_bed(const RandomBedSize& size) {
     volume += all.volume(i);
   }
   auto sim = random_bed_simulation(size, std::move(grains));
+  sim->prepare();
   sim->run(static_cast<long long>(0.12 / sim->time_step()));
   sim->add_model(std::make_unique<ViscousDamping>(kDamping));
+  sim->prepare();
   sim->run(static_cast<long long>(0.03 / sim->time_step()));
   SettledRandomBed bed{sim->particles(), sim->contact_history()};
   return beds.emplace(key, std::move(bed)).first->second;
@@ -391,6 +399,7 @@ RandomBedHeave random_bed_heave(SeepageForceForm form, const CellPermeability& p
   model->set_coupling_interval(1);
   PoreWaterCoupling* water = model.get();
   sim->add_model(std::move(model));
+  sim->prepare();
 
   const PlaneWall& base = sim->walls()[2];
   const double expected = form == SeepageForceForm::BedVolume ? i_c : Gs - 1;

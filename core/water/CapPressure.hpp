@@ -26,6 +26,8 @@ class CapPressure : public StepModel {
   // cap_members move as one rigid body (the loading plate's group).
   CapPressure(const PoreWaterGrid& grid, int plane, std::vector<std::uint32_t> cap_members);
   std::string name() const override { return "cap_pressure"; }
+  StepPhase phase() const override { return StepPhase::WaterOnBoundary; }
+  bool runs_inside_parallel_region() const override { return true; }
   // The water pushes only once the plane is sealed; the model is declared before, so that the
   // stage's time step already allows for it.
   void engage() { engaged_ = true; }

@@ -17,6 +17,8 @@ class MembranePressure : public StepModel {
   // column: edge of ConfiningPressure's (x, z) columns, one side grain each [m].
   MembranePressure(const PoreWaterGrid& grid, double column);
   std::string name() const override { return "membrane_pressure"; }
+  StepPhase phase() const override { return StepPhase::WaterOnBoundary; }
+  bool runs_inside_parallel_region() const override { return true; }
   void add_forces(StepContext& ctx) override;
   // The undrained spring of the side grains of one cell moving together:
   // Ew pi r^2 S / PV_min per grain, S the most membrane one cell's side grains can carry.

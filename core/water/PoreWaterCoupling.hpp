@@ -19,6 +19,7 @@ class PoreWaterCoupling : public StepModel {
   explicit PoreWaterCoupling(PoreWaterGrid grid, const PoreWaterCouplingOptions& options = {});
 
   std::string name() const override { return "pore_water"; }
+  StepPhase phase() const override { return StepPhase::PoreWater; }
 
   // While the grid has no pore volumes yet (neither reset nor restored): takes the current ones
   // as reference (no pressure change) and adds the force of the current pressures. Otherwise,

@@ -36,6 +36,7 @@ Simulation sliding_sphere(double material_wall_friction) {
 // The sphere's x speed after sliding for t. v0 = 0.1 m/s: at mu = 0.3 it would roll only after
 // (2/7) v0 / (mu g) = 0.0097 s, so a t of 0.005 s keeps it sliding.
 double speed_after(Simulation& sim, double t) {
+  sim.prepare();
   const auto steps = static_cast<long long>(t / sim.time_step());
   sim.run(steps);
   return sim.particles().velocity[0].x();

@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "core/geometry/LogNormalRadii.hpp"
@@ -77,6 +80,7 @@ TEST(Assembly, NeighbourSearchFindsExactlyTheBruteForceContacts) {
   ParticleArrays p = random_gas(8, lo, hi, 0.8e-3, 0.5, 3);
   for (Vec3& v : p.velocity) v.x() += 0.4;  // drift through the periodic face
   Simulation sim(d, std::move(p), elastic(0.5), box_walls(lo, hi, false), s);
+  sim.prepare();
   for (int round = 0; round < 5; ++round) {
     sim.run(400);
     std::set<std::pair<std::size_t, std::size_t>> listed;
@@ -134,7 +138,7 @@ TEST(Assembly, SpheresTouchAcrossThePeriodicFace) {
   s.gravity = Vec3::Zero();
   s.threads = 1;
   Simulation sim(Domain{Vec3::Zero(), Vec3::Constant(L), true}, std::move(p), elastic(0.5), {}, s);
-  sim.time_step();  // prepares the run: lists pairs and evaluates the starting forces
+  sim.prepare();  // lists pairs and evaluates the starting forces
   const ParticleArrays& q = sim.particles();
   const double expected = 1e4 * 0.1 * r;  // kn x overlap
   EXPECT_NEAR(q.force[0].x(), expected, 1e-9 * expected);
@@ -154,6 +158,7 @@ Simulation settling_gas(int threads) {
   c.damping_ratio = 0.2;
   Simulation sim(Domain{lo, hi, true}, random_gas(13, lo, hi, 0.8e-3, 0.1, 11), c,
                  box_walls(lo, hi, false), s);
+  sim.prepare();
   return sim;
 }
 
@@ -177,11 +182,77 @@ TEST(Assembly, SteppingOneAtATimeEqualsOneRunBitForBit) {
   EXPECT_EQ(stepped.particles().position, settle_positions(2));
 }
 
+// A drag on every grain, -c m v, that may say it cannot run inside the step's parallel region.
+class Drag : public StepModel {
+ public:
+  explicit Drag(bool inside) : inside_(inside) {}
+  std::string name() const override { return "drag"; }
+  StepPhase phase() const override { return StepPhase::Body; }
+  bool runs_inside_parallel_region() const override { return inside_; }
+  void add_forces(StepContext& ctx) override {
+    ParticleArrays& p = ctx.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) p.force[i] -= 20.0 * p.mass[i] * p.velocity[i];
+  }
+
+ private:
+  bool inside_;
+};
+
+// With a rigid group and a model, run(n) keeps one parallel region when the model may run inside
+// it; a model that may not makes every step open its own regions. Both must give the same bits.
+TEST(Assembly, GroupsAndModelsInsideOneRegionEqualStepsInTheirOwnRegions) {
+  const auto settle = [](bool inside) {
+    Simulation sim = settling_gas(2);
+    RigidGroup lid;
+    lid.name = "lid";
+    for (std::uint32_t i = 0; i < 100; ++i) lid.members.push_back(i);
+    lid.prescribed_velocity[0] = [](double t) { return 0.05 * std::sin(300 * t); };
+    sim.add_group(lid);
+    sim.add_model(std::make_unique<Drag>(inside));
+    sim.prepare();
+    sim.run(600);
+    EXPECT_EQ(sim.threads(), 2);
+    return std::make_pair(sim.particles().position, sim.neighbours().builds());
+  };
+  const auto fused = settle(true), stepped = settle(false);
+  EXPECT_GE(fused.second, 2u);  // a rebuild inside the run
+  EXPECT_EQ(fused, stepped);
+}
+
+// Models run by phase, and within a phase in the order added; a removed one no longer acts.
+TEST(Assembly, ModelsRunByPhaseAndAreRemovedByHandle) {
+  struct Named : StepModel {
+    Named(std::string n, StepPhase p) : name_(std::move(n)), phase_(p) {}
+    std::string name() const override { return name_; }
+    StepPhase phase() const override { return phase_; }
+    void add_forces(StepContext&) override {}
+    std::string name_;
+    StepPhase phase_;
+  };
+  const Vec3 lo(0, 0, 0), hi(0.01, 0.01, 0.01);
+  Simulation sim(Domain{lo, hi, false}, random_gas(3, lo, hi, 1e-3, 0.0, 1), elastic(0.5), {}, SimulationSettings{});
+  const ModelHandle boundary = sim.add_model(std::make_unique<Named>("boundary", StepPhase::BoundaryLoad));
+  sim.add_model(std::make_unique<Named>("water on boundary", StepPhase::WaterOnBoundary));
+  sim.add_model(std::make_unique<Named>("water", StepPhase::PoreWater));
+  sim.add_model(std::make_unique<Named>("second boundary", StepPhase::BoundaryLoad));
+  std::vector<std::string> order;
+  for (const auto& m : sim.models()) order.push_back(m->name());
+  EXPECT_EQ(order, (std::vector<std::string>{"water", "boundary", "second boundary", "water on boundary"}));
+  sim.prepare();
+  sim.remove_model(boundary);
+  EXPECT_FALSE(sim.prepared());
+  EXPECT_THROW(sim.run(1), std::logic_error);
+  EXPECT_THROW(sim.remove_model(boundary), std::invalid_argument);
+  EXPECT_EQ(sim.models().size(), 3u);
+  EXPECT_EQ(sim.models()[1]->name(), "second boundary");
+}
+
 TEST(Assembly, TimeStepAboveTheStableLimitIsRefusedNamingTheLimit) {
   const Vec3 lo(0, 0, 0), hi(0.01, 0.01, 0.01);
   Simulation sim(Domain{lo, hi, false}, random_gas(3, lo, hi, 1e-3, 0.0, 1), elastic(0.5), {},
                  SimulationSettings{});
   const double limit = sim.stable_time_step();
+  sim.prepare();
   // The bound: 2 / sqrt((2 x 12 x k_c) / m_min) with k_c = max(kn, 3.5 ks) = 2.8e4 N/m.
   double m_min = *std::min_element(sim.particles().mass.begin(), sim.particles().mass.end());
   EXPECT_NEAR(limit, 2.0 / std::sqrt(24 * 2.8e4 / m_min), 1e-12 * limit);
@@ -218,6 +289,7 @@ TEST(Assembly, RigidGroupsMoveAsOneBody) {
   shaken.prescribed_velocity = {[](double t) { return std::cos(100 * t); },
                                 [](double) { return 0.0; }, [](double) { return 0.0; }};
   sim.add_group(shaken);
+  sim.prepare();
   sim.run(1000);
   const double t = sim.time();
   const ParticleArrays& q = sim.particles();

@@ -35,7 +35,7 @@ Simulation settled(const Domain& d, ParticleArrays p) {
   s.gravity = Vec3::Zero();
   s.threads = 1;
   Simulation sim(d, std::move(p), contacts(), {}, s);
-  sim.time_step();  // builds the neighbour list
+  sim.prepare();  // builds the neighbour list
   return sim;
 }
 

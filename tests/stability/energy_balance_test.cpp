@@ -48,6 +48,7 @@ Simulation plate_on_layer(bool prescribed) {
   if (prescribed) plate.prescribed_velocity[2] = [](double t) { return -0.05 * std::sin(2000 * t); };
   else plate.external_force = Vec3(0, 0, -0.05);
   sim.add_group(std::move(plate));
+  sim.prepare();
   return sim;
 }
 
@@ -71,6 +72,7 @@ TEST(EnergyBalance, WorkOfPrescribedAndLoadedPlatesIsMetered) {
 class ConstantPush : public StepModel {
  public:
   std::string name() const override { return "push"; }
+  StepPhase phase() const override { return StepPhase::Body; }
   void add_forces(StepContext& ctx) override { ctx.particles.force[0].x() += 1e-3; }
 };
 
@@ -83,6 +85,7 @@ TEST(EnergyBalance, ModelWorkIsMetered) {
   s.time_step = 1e-5;
   Simulation sim(Domain{Vec3::Constant(-1), Vec3::Constant(1), false}, std::move(p), contacts(0.0, 1.0), {}, s);
   sim.add_model(std::make_unique<ConstantPush>());
+  sim.prepare();
   sim.run(1000);
   const EnergyBalance b = energy_balance(sim);
   // Trapezoid work of a constant force is exact (the first step's starting force lacks the
@@ -105,6 +108,7 @@ TEST(EnergyBalance, DampingMakesTheResidualNegative) {
     walls.emplace_back("hi", hi, -Vec3::Unit(a));
   }
   Simulation sim(Domain{lo, hi, false}, verification::random_gas(5, lo, hi, 1.5e-3, 0.3, 7), c, walls, s);
+  sim.prepare();
   sim.run(20000);
   EXPECT_LT(energy_balance(sim).relative(), -0.1);
   EXPECT_NO_THROW(check_run_health(sim));
@@ -119,6 +123,7 @@ TEST(EnergyBalance, DampingMakesTheResidualNegative) {
 class UndeclaredSpring : public StepModel {
  public:
   std::string name() const override { return "undeclared_spring"; }
+  StepPhase phase() const override { return StepPhase::Body; }
   void add_forces(StepContext& ctx) override { ctx.particles.force[0] -= kStiffness * ctx.particles.position[0]; }
   static constexpr double kStiffness = 4e4;
 };
@@ -133,6 +138,7 @@ TEST(EnergyBalance, EnergyGrowthIsABlowUpNamingTheStep) {
   s.time_step = 0.2 * spring_limit;
   Simulation sim(Domain{Vec3::Constant(-1), Vec3::Constant(1), false}, std::move(p), contacts(0.0, 1.0), {}, s);
   sim.add_model(std::make_unique<UndeclaredSpring>());
+  sim.prepare();
   for (int n = 0; n < 200; ++n) {
     sim.step();
     ASSERT_NO_THROW(check_run_health(sim)) << "step " << n << " at a fifth of the limit";

@@ -155,6 +155,7 @@ TEST(MembranePressure, SqueezedChainsShareTheCellPressureWithTheWater) {
   const double column = 0.999 * d;  // one chain per (x, z) column
   sim.add_model(std::make_unique<ConfiningPressure>(Pc, column));
   sim.add_model(std::make_unique<MembranePressure>(g, column));
+  sim.prepare();
   sim.run(20000);
 
   // u = Ew ln(PV0 / (PV0 - 100 pi r^2 (Pc - u) pi r^2 / kn)), solved by bisection.
