@@ -2,8 +2,8 @@
 // on a settled bed of the same N (bench/SettledBed): each stage's particle-steps per second, and
 // its ratio to the bench's. The stages: dry packing and dry constant-volume torsion
 // (examples/torsion_quick.json), packing in water and wet undrained torsion with membrane sides
-// (examples/torsion_quick_wet.json). --cycles shortens the torsion stages' cycles (their
-// consolidation stays as shipped) so that repeated, interleaved runs fit a loaded machine.
+// (examples/torsion_quick_wet.json). --cycles, --pack-time and --consolidation-time shorten the
+// stages so that repeated, interleaved runs fit a loaded machine (a rate needs no whole stage).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -35,14 +35,28 @@ constexpr TimedStage kStages[] = {
     {"torsion_quick_wet.json", "shear", "wet undrained torsion, membrane sides"},
 };
 
-nlohmann::json read_example(const std::filesystem::path& file, int cycles, int threads) {
+struct Shortening {
+  int cycles = 1;                 // of the torsion stages; 0: as shipped
+  double pack_time = 0;           // s, the packing stages' longest time; 0: as shipped
+  double consolidation_time = 0;  // s, of the torsion stages; 0: as shipped
+};
+
+nlohmann::json read_example(const std::filesystem::path& file, const Shortening& cut, int threads) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error("cannot read " + file.string());
   nlohmann::json c = nlohmann::json::parse(in);
   c["scene"]["threads"] = threads;
-  if (cycles > 0)
-    for (auto& s : c["stages"])
-      if (s["type"] == "torsion_shear") s["control"]["cycles"] = cycles;
+  for (auto& s : c["stages"]) {
+    if (s["type"] == "torsion_shear") {
+      if (cut.cycles > 0) s["control"]["cycles"] = cut.cycles;
+      if (cut.consolidation_time > 0) s["consolidation_time"] = cut.consolidation_time;
+    }
+    if (s["type"] == "packing" && cut.pack_time > 0) {
+      s["end"]["time"] = cut.pack_time;
+      // Snapshots after the shortened end are refused by the parser.
+      if (s["records"].contains("snapshots")) s["records"].erase("snapshots");
+    }
+  }
   return c;
 }
 
@@ -59,13 +73,17 @@ int main(int argc, char** argv) {
   std::string examples = "examples";
   std::string cache = "bench-cache";
   int threads = 1;
-  int cycles = 1;
+  Shortening cut;
   int repeats = 3;
   long long bench_steps = 5000;
   app.add_option("--examples", examples, "folder of the shipped examples");
   app.add_option("--cache", cache, "folder for settled beds");
   app.add_option("--threads", threads, "threads of every run")->check(CLI::PositiveNumber);
-  app.add_option("--cycles", cycles, "cycles of the torsion stages (0: as shipped)")->check(CLI::NonNegativeNumber);
+  app.add_option("--cycles", cut.cycles, "cycles of the torsion stages (0: as shipped)")->check(CLI::NonNegativeNumber);
+  app.add_option("--pack-time", cut.pack_time, "longest time of the packing stages [s] (0: as shipped)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--consolidation-time", cut.consolidation_time, "consolidation of the torsion stages [s] (0: as shipped)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--repeats", repeats, "interleaved runs of each; the medians are printed")->check(CLI::PositiveNumber);
   app.add_option("--bench-steps", bench_steps, "timed steps of the packing bench")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
@@ -79,7 +97,7 @@ int main(int argc, char** argv) {
       RunOptions options;
       options.result_file = result;
       options.threads = threads;
-      const RunSummary s = run_case(read_example(std::filesystem::path(examples) / example, cycles, threads), options);
+      const RunSummary s = run_case(read_example(std::filesystem::path(examples) / example, cut, threads), options);
       for (const StageTiming& t : s.stages) {
         const std::string key = std::string(example) + "/" + t.name;
         stage_psps[key].push_back(t.particle_steps_per_second());
@@ -93,8 +111,9 @@ int main(int argc, char** argv) {
   }
   std::filesystem::remove(result);
 
-  std::printf("threads %d, median of %d interleaved runs; torsion cycles %s\n", threads, repeats,
-              cycles > 0 ? std::to_string(cycles).c_str() : "as shipped");
+  std::printf("threads %d, median of %d interleaved runs; torsion cycles %d, consolidation %g s, packing %g s (0: as "
+              "shipped)\n",
+              threads, repeats, cut.cycles, cut.consolidation_time, cut.pack_time);
   std::printf("%-40s %6s %12s %10s %12s %8s\n", "stage", "N", "psps", "us/step", "bench psps", "ratio");
   for (const TimedStage& t : kStages) {
     const std::string key = std::string(t.example) + "/" + t.stage;
