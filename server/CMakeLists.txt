@@ -45,6 +45,9 @@ add_library(liqdem_service STATIC
   queue/JobQueue.cpp
   queue/SqliteDatabase.cpp
   queue/SweepStore.cpp
+  workers/ChildProcess.cpp
+  workers/SlurmCommands.cpp
+  workers/SlurmExecutor.cpp
   workers/WorkerPool.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/OpenApiDocument.cpp)
 target_include_directories(liqdem_service PUBLIC ${PROJECT_SOURCE_DIR})

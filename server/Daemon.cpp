@@ -3,6 +3,8 @@
 #include <chrono>
 
 #include "server/EventLog.hpp"
+#include "server/workers/SlurmExecutor.hpp"
+#include "server/workers/WorkerPool.hpp"
 
 namespace liqdem::service {
 
@@ -28,6 +30,26 @@ std::filesystem::path created_folder(const std::filesystem::path& folder) {
   return folder;
 }
 
+std::unique_ptr<JobExecutor> make_executor(const DaemonConfig& config, JobQueue& queue,
+                                           CaseRunner& runner, const ResultFolder& results) {
+  if (config.executor == "slurm") {
+    SlurmSettings settings;
+    settings.partition = config.slurm_partition;
+    settings.account = config.slurm_account;
+    settings.time_limit = config.slurm_time;
+    settings.cpus_per_job = config.slurm_cpus_per_job;
+    settings.liqdem = slurm_liqdem(config);
+    const auto milliseconds = [](double seconds) {
+      return std::chrono::milliseconds(static_cast<long long>(seconds * 1000));
+    };
+    settings.poll_interval = milliseconds(config.slurm_poll_seconds);
+    settings.command_timeout = milliseconds(config.slurm_command_timeout);
+    return std::make_unique<SlurmExecutor>(queue, results, config.data_dir, settings, config.workers);
+  }
+  return std::make_unique<WorkerPool>(queue, runner, results,
+                                      WorkerSettings{config.workers, threads_per_job(config)});
+}
+
 }  // namespace
 
 Daemon::Daemon(const DaemonConfig& config, CaseRunner& runner, SeriesReader series_reader,
@@ -40,20 +62,16 @@ Daemon::Daemon(const DaemonConfig& config, CaseRunner& runner, SeriesReader seri
       db_lock_(database_file(config_), "job database " + database_file(config_).string()),
       queue_(database_file(config_)),
       results_(data_dir_),
-      workers_(queue_, runner, results_, {config_.workers, threads_per_job(config_)}),
-      api_(queue_, workers_, results_, runner, std::move(series_reader),
+      executor_(make_executor(config_, queue_, runner, results_)),
+      api_(queue_, *executor_, results_, runner, std::move(series_reader),
            api_settings(config_), std::move(view_readers)),
       sweeps_(database_file(config_)),
-      sweep_routes_(api_, queue_, sweeps_, workers_, results_, runner, std::move(diagnostics_reader)) {
-  const auto recovered = queue_.recover_interrupted(config_.max_attempts);
-  if (recovered.requeued + recovered.cancelled + recovered.failed > 0) {
-    log_event("recovered jobs left running: " + std::to_string(recovered.requeued) +
-              " queued again, " + std::to_string(recovered.cancelled) + " cancelled, " +
-              std::to_string(recovered.failed) + " failed after too many attempts");
+      sweep_routes_(api_, queue_, sweeps_, *executor_, results_, runner, std::move(diagnostics_reader)) {
+  if (const auto recovered = executor_->recover(config_.max_attempts); !recovered.empty()) {
+    log_event(recovered);
   }
-  results_.clear_running();  // no run is going yet; whatever is there was cut off
   port_ = api_.bind(config_.listen, config_.port);
-  workers_.start();
+  executor_->start();
   http_thread_ = std::thread([this] { api_.serve(); });
   // Until listen_after_bind has started, stop() could be lost; the constructor returns only
   // once requests are being served.
@@ -69,7 +87,9 @@ Daemon::Daemon(const DaemonConfig& config, CaseRunner& runner, SeriesReader seri
   log_event(web.empty() ? "no web view: no web folder found (--web DIR)"
                         : "web view at / from " + web.string());
   log_event("listening on " + config_.listen + ":" + std::to_string(port_) + " with " +
-            std::to_string(config_.workers) + " workers");
+            (config_.executor == "slurm"
+                 ? "the Slurm executor (up to " + std::to_string(config_.workers) + " jobs in Slurm)"
+                 : std::to_string(config_.workers) + " workers"));
 }
 
 Daemon::~Daemon() { stop(); }
@@ -79,7 +99,7 @@ void Daemon::stop() {
   stopped_ = true;
   api_.stop();
   http_thread_.join();
-  workers_.stop_and_requeue();
+  executor_->stop();
   log_event("stopped");
 }
 

@@ -14,7 +14,7 @@
 #include "server/http/SweepRoutes.hpp"
 #include "server/queue/JobQueue.hpp"
 #include "server/queue/SweepStore.hpp"
-#include "server/workers/WorkerPool.hpp"
+#include "server/workers/JobExecutor.hpp"
 
 namespace liqdem::service {
 
@@ -41,7 +41,7 @@ class Daemon {
   ExclusiveFileLock db_lock_;
   JobQueue queue_;
   ResultFolder results_;
-  WorkerPool workers_;
+  std::unique_ptr<JobExecutor> executor_;
   ApiServer api_;
   SweepStore sweeps_;
   SweepRoutes sweep_routes_;

@@ -69,6 +69,25 @@ DaemonCommandLine::DaemonCommandLine(CLI::App& app) : app_(app) {
   add_setting("script-libraries", config_.script_libraries,
               "folder of Debian's browser libraries (libjs-chart.js, libjs-three)")
       ->capture_default_str();
+  add_setting("executor", config_.executor,
+              "what runs the jobs: workers (threads here) or slurm (Slurm batch jobs, "
+              "docs/cluster.md); with slurm, --workers is how many jobs are in Slurm at once")
+      ->capture_default_str();
+  add_setting("slurm-partition", config_.slurm_partition, "Slurm partition (default: the cluster's)");
+  add_setting("slurm-account", config_.slurm_account, "Slurm account (default: the user's)");
+  add_setting("slurm-time", config_.slurm_time,
+              "time limit of each batch job, as sbatch --time takes it (default: the partition's)");
+  add_setting("slurm-cpus-per-job", config_.slurm_cpus_per_job,
+              "CPUs of each batch job, also its run's threads")
+      ->capture_default_str();
+  add_setting("slurm-liqdem", config_.slurm_liqdem,
+              "the liqdem executable as the compute nodes see it (default: beside liqdemd)");
+  add_setting("slurm-poll-seconds", config_.slurm_poll_seconds,
+              "how often Slurm is asked for the jobs' states")
+      ->capture_default_str();
+  add_setting("slurm-command-timeout", config_.slurm_command_timeout,
+              "seconds a Slurm command may take before it is killed and counted as failed")
+      ->capture_default_str();
   app.add_option("--config", config_file_, "JSON file with any of the settings above")
       ->check(CLI::ExistingFile);
 }
@@ -111,8 +130,20 @@ void check_daemon_config(const DaemonConfig& config) {
   };
   require(config.port >= 0 && config.port <= 65535,
           "port must be 0..65535, got " + std::to_string(config.port));
-  require(config.workers >= 1 && config.workers <= 256,
-          "workers must be 1..256, got " + std::to_string(config.workers));
+  require(config.executor == "workers" || config.executor == "slurm",
+          "executor must be workers or slurm, got " + config.executor);
+  // Worker threads are bounded by the machine; batch jobs in Slurm only by the cluster.
+  const int most_workers = config.executor == "slurm" ? 100000 : 256;
+  require(config.workers >= 1 && config.workers <= most_workers,
+          "workers must be 1.." + std::to_string(most_workers) + ", got " +
+              std::to_string(config.workers));
+  require(config.slurm_cpus_per_job >= 1 && config.slurm_cpus_per_job <= 4096,
+          "slurm-cpus-per-job must be 1..4096, got " + std::to_string(config.slurm_cpus_per_job));
+  require(config.slurm_poll_seconds >= 0.05 && config.slurm_poll_seconds <= 3600,
+          "slurm-poll-seconds must be 0.05..3600, got " + std::to_string(config.slurm_poll_seconds));
+  require(config.slurm_command_timeout >= 1 && config.slurm_command_timeout <= 3600,
+          "slurm-command-timeout must be 1..3600 s, got " +
+              std::to_string(config.slurm_command_timeout));
   require(config.threads_per_job >= 0,
           "threads-per-job must be >= 0, got " + std::to_string(config.threads_per_job));
   require(config.max_body_bytes >= 1024,
@@ -137,6 +168,19 @@ int threads_per_job(const DaemonConfig& config) {
   if (config.threads_per_job > 0) return config.threads_per_job;
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return std::max(1, hardware / config.workers);
+}
+
+std::filesystem::path slurm_liqdem(const DaemonConfig& config) {
+  // Absolute: the batch script runs in its own folder on the node.
+  if (!config.slurm_liqdem.empty()) return std::filesystem::absolute(config.slurm_liqdem);
+  std::error_code error;
+  const auto executable = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return "liqdem";
+  const auto folder = executable.parent_path();
+  for (const auto& candidate : {folder / "liqdem", folder / ".." / "cli" / "liqdem"}) {
+    if (std::filesystem::exists(candidate)) return candidate.lexically_normal();
+  }
+  return folder / "liqdem";
 }
 
 std::filesystem::path web_folder(const DaemonConfig& config) {

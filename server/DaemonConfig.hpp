@@ -26,6 +26,15 @@ struct DaemonConfig {
   std::string token;
   std::filesystem::path web_dir;  // the web view's files; empty: found as web_folder() says
   std::filesystem::path script_libraries = "/usr/share/javascript";  // where libjs-* install
+  // What runs the jobs: "workers" (threads in this process) or "slurm" (docs/cluster.md).
+  std::string executor = "workers";
+  std::string slurm_partition;     // empty: the cluster's default
+  std::string slurm_account;       // empty: the user's default
+  std::string slurm_time;          // sbatch --time; empty: the partition's default
+  int slurm_cpus_per_job = 1;
+  std::filesystem::path slurm_liqdem;  // empty: liqdem beside liqdemd
+  double slurm_poll_seconds = 2.0;
+  double slurm_command_timeout = 30.0;  // s, for each sbatch/squeue/sacct/scancel
 };
 
 // Registers the flags on app; after app.parse(), call finish() to apply --config and check.
@@ -53,6 +62,9 @@ bool is_loopback_address(const std::string& address);
 void check_daemon_config(const DaemonConfig& config);
 std::filesystem::path database_file(const DaemonConfig& config);
 int threads_per_job(const DaemonConfig& config);
+// slurm_liqdem, or the liqdem executable beside this liqdemd (an installed pair), or the build
+// tree's cli/liqdem beside server/liqdemd.
+std::filesystem::path slurm_liqdem(const DaemonConfig& config);
 // The web view's folder: web_dir if set, else the first holding index.html of
 // <executable's folder>/../share/liqdem/web (an installed liqdemd) and the source tree's web/
 // (a liqdemd run from its build folder); empty when neither does.

@@ -38,7 +38,9 @@ int liqdemd_main(int argc, const char* const* argv, const CaseRunnerFactory& mak
     int received = 0;
     sigwait(&stop_signals, &received);
     std::cerr << "liqdemd: " << (received == SIGTERM ? "SIGTERM" : "SIGINT")
-              << ", stopping: running jobs go back to the queue\n";
+              << (config.executor == "slurm"
+                      ? ", stopping: batch jobs stay in Slurm, the next liqdemd re-attaches to them\n"
+                      : ", stopping: running jobs go back to the queue\n");
     daemon.stop();
   } catch (const std::exception& error) {
     std::cerr << "liqdemd: " << error.what() << '\n';

@@ -34,11 +34,13 @@ fs::path ResultFolder::running_file(JobId id) const {
   return running_ / (std::to_string(id) + ".h5");
 }
 
-void ResultFolder::publish(JobId id) const {
-  if (!fs::exists(running_file(id))) {
+void ResultFolder::publish(JobId id) const { publish_from(id, running_); }
+
+void ResultFolder::publish_from(JobId id, const fs::path& folder) const {
+  if (!fs::exists(folder / (std::to_string(id) + ".h5"))) {
     throw std::runtime_error("the run of job " + std::to_string(id) + " wrote no result file");
   }
-  for (const auto& file : files_of(running_, id)) fs::rename(file, folder_ / file.filename());
+  for (const auto& file : files_of(folder, id)) fs::rename(file, folder_ / file.filename());
 }
 
 void ResultFolder::discard_running(JobId id) const {

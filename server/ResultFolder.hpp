@@ -18,6 +18,8 @@ class ResultFolder {
   std::filesystem::path running_file(JobId id) const;
   // Moves the files of a finished run into place; throws if the run wrote no result file.
   void publish(JobId id) const;
+  // The same for a run that wrote into another folder (a Slurm batch job's).
+  void publish_from(JobId id, const std::filesystem::path& folder) const;
   // Removes what an unfinished run wrote.
   void discard_running(JobId id) const;
   // Removes everything in running/: at start-up, what runs cut off by a crash left there.

@@ -24,3 +24,10 @@ add_test(NAME web_view_browser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/web_view_test.py
                  --liqdemd $<TARGET_FILE:liqdemd> --artefacts ${CMAKE_CURRENT_BINARY_DIR}/browser)
 set_tests_properties(web_view_browser PROPERTIES LABELS browser TIMEOUT 360)
+
+# liqdemd --executor slurm against a real one-node Slurm that the script starts and stops itself
+# (munge, slurmctld, slurmd from Debian's packages; tests/slurm/slurm_end_to_end.sh, docs/cluster.md).
+add_test(NAME slurm_end_to_end
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_end_to_end.sh $<TARGET_FILE:liqdemd>
+                 $<TARGET_FILE:liqdem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_end_to_end PROPERTIES LABELS verification TIMEOUT 900 RUN_SERIAL TRUE)

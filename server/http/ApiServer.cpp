@@ -88,7 +88,7 @@ std::optional<int> integer_parameter(const httplib::Request& request, httplib::R
   return static_cast<int>(*value);
 }
 
-ApiServer::ApiServer(JobQueue& queue, WorkerPool& workers, const ResultFolder& results,
+ApiServer::ApiServer(JobQueue& queue, JobExecutor& workers, const ResultFolder& results,
                      CaseRunner& runner, SeriesReader series_reader, ApiSettings settings,
                      ResultViewReaders view_readers)
     : queue_(queue),
@@ -412,7 +412,7 @@ void ApiServer::health(const httplib::Request&, httplib::Response& response) {
     return;
   }
   send_json(response, 200,
-            {{"status", "ok"}, {"workers", workers_.worker_count()}, {"jobs", jobs}});
+            {{"status", "ok"}, {"workers", workers_.capacity()}, {"jobs", jobs}});
 }
 
 void ApiServer::openapi(const httplib::Request&, httplib::Response& response) {

@@ -18,7 +18,7 @@
 #include "server/http/PolledHttpServer.hpp"
 #include "server/http/RequestChecks.hpp"
 #include "server/queue/JobQueue.hpp"
-#include "server/workers/WorkerPool.hpp"
+#include "server/workers/JobExecutor.hpp"
 
 namespace liqdem::service {
 
@@ -50,7 +50,7 @@ class ApiServer {
   using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
   enum class Access { token, open };  // open: served without the token (health checks)
 
-  ApiServer(JobQueue& queue, WorkerPool& workers, const ResultFolder& results, CaseRunner& runner,
+  ApiServer(JobQueue& queue, JobExecutor& workers, const ResultFolder& results, CaseRunner& runner,
             SeriesReader series_reader, ApiSettings settings,
             ResultViewReaders view_readers = {});
 
@@ -105,7 +105,7 @@ class ApiServer {
   void web_page(const httplib::Request& request, httplib::Response& response);
 
   JobQueue& queue_;
-  WorkerPool& workers_;
+  JobExecutor& workers_;
   const ResultFolder& results_;
   CaseRunner& runner_;
   SeriesReader series_reader_;

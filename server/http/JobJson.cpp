@@ -22,6 +22,7 @@ nlohmann::json job_json(const JobRecord& job) {
       {"eta_seconds", job.eta_seconds ? nlohmann::json(*job.eta_seconds) : nlohmann::json()},
       {"error", text_or_null(job.error)},
       {"depends_on", job.depends_on ? nlohmann::json(*job.depends_on) : nlohmann::json()},
+      {"sweep_id", job.sweep_id ? nlohmann::json(*job.sweep_id) : nlohmann::json()},
       {"attempts", job.attempts},
       {"cancel_requested", job.cancel_requested},
       {"created_at", job.created_at},

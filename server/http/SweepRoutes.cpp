@@ -27,7 +27,7 @@ nlohmann::json state_counts() {
 
 }  // namespace
 
-SweepRoutes::SweepRoutes(ApiServer& api, JobQueue& queue, SweepStore& sweeps, WorkerPool& workers,
+SweepRoutes::SweepRoutes(ApiServer& api, JobQueue& queue, SweepStore& sweeps, JobExecutor& workers,
                          const ResultFolder& results, CaseRunner& runner, DiagnosticsReader diagnostics_reader)
     : queue_(queue),
       sweeps_(sweeps),

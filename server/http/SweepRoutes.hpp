@@ -13,7 +13,7 @@
 #include "server/http/ApiServer.hpp"
 #include "server/queue/JobQueue.hpp"
 #include "server/queue/SweepStore.hpp"
-#include "server/workers/WorkerPool.hpp"
+#include "server/workers/JobExecutor.hpp"
 
 namespace liqdem::service {
 
@@ -24,7 +24,7 @@ using DiagnosticsReader = std::function<nlohmann::json(const std::filesystem::pa
 class SweepRoutes {
  public:
   // Registers its routes on api.
-  SweepRoutes(ApiServer& api, JobQueue& queue, SweepStore& sweeps, WorkerPool& workers,
+  SweepRoutes(ApiServer& api, JobQueue& queue, SweepStore& sweeps, JobExecutor& workers,
               const ResultFolder& results, CaseRunner& runner, DiagnosticsReader diagnostics_reader);
 
  private:
@@ -39,7 +39,7 @@ class SweepRoutes {
 
   JobQueue& queue_;
   SweepStore& sweeps_;
-  WorkerPool& workers_;
+  JobExecutor& workers_;
   const ResultFolder& results_;
   CaseRunner& runner_;
   DiagnosticsReader diagnostics_reader_;

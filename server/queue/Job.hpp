@@ -28,6 +28,7 @@ struct JobRecord {
   std::optional<double> eta_seconds;
   std::string error;             // why it failed; empty otherwise
   std::optional<JobId> depends_on;
+  std::optional<std::int64_t> sweep_id;  // the sweep the job belongs to, if any
   int attempts = 0;              // how many times a worker claimed it
   bool cancel_requested = false;
   std::string created_at;        // ISO 8601 UTC; empty until the event happened

@@ -9,13 +9,15 @@ namespace liqdem::service {
 namespace {
 
 // 1: jobs. 2: attempts (how each run of a job ended) and jobs.idempotency_key. 3: sweeps
-// (server/queue/SweepStore.cpp). An older database is brought up one version at a time, in place.
-constexpr int kSchemaVersion = 3;
+// (server/queue/SweepStore.cpp). 4: attempts.slurm_job_id (the batch job of an attempt run by
+// the Slurm executor; NULL for in-process runs). An older database is brought up one version at a time, in place.
+constexpr int kSchemaVersion = 4;
 constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
 
 constexpr const char* kJobColumns =
     "id, state, progress, simulated_time, stage, particle_steps_per_second, eta_seconds, error, "
-    "depends_on, attempts, cancel_requested, created_at, started_at, finished_at, summary_json";
+    "depends_on, attempts, cancel_requested, created_at, started_at, finished_at, summary_json, "
+    "sweep_id";
 
 std::string with_now(std::string sql) {
   for (auto at = sql.find("NOW"); at != std::string::npos; at = sql.find("NOW", at)) {
@@ -41,6 +43,7 @@ JobRecord read_job(const SqliteStatement& row) {
   job.started_at = row.column_text(12);
   job.finished_at = row.column_text(13);
   if (!row.is_null(14)) job.summary = nlohmann::json::parse(row.column_text(14));
+  job.sweep_id = row.column_optional_int(15);
   return job;
 }
 
@@ -167,6 +170,7 @@ void JobQueue::create_schema() {
         SELECT id, attempts, coalesce(started_at, created_at) FROM jobs WHERE state='running';
     )sql");
     if (found < 3) add_sweep_tables(db_);  // version 2 to 3
+    if (found < 4) db_.execute("ALTER TABLE attempts ADD COLUMN slurm_job_id INTEGER");
     db_.execute("PRAGMA user_version=" + std::to_string(kSchemaVersion));
   });
 }
@@ -357,6 +361,69 @@ std::vector<std::string> JobQueue::attempt_outcomes(JobId id) {
     std::vector<std::string> outcomes;
     while (select.step()) outcomes.push_back(select.column_text(0));
     return outcomes;
+  });
+}
+
+std::vector<RunningAttempt> JobQueue::running_attempts() {
+  return read([&](SqliteDatabase& db) {
+    auto select = db.prepare(R"sql(
+      SELECT j.id, j.attempts, a.slurm_job_id, j.depends_on, j.cancel_requested
+      FROM jobs j LEFT JOIN attempts a ON a.job_id=j.id AND a.number=j.attempts
+      WHERE j.state='running' ORDER BY j.id)sql");
+    std::vector<RunningAttempt> running;
+    while (select.step()) {
+      running.push_back({select.column_int(0), static_cast<int>(select.column_int(1)),
+                         select.column_optional_int(2), select.column_optional_int(3),
+                         select.column_int(4) != 0});
+    }
+    return running;
+  });
+}
+
+void JobQueue::record_slurm_job(JobId id, int attempt, std::int64_t slurm_job_id) {
+  write([&] {
+    db_.prepare("UPDATE attempts SET slurm_job_id=?3 WHERE job_id=?1 AND number=?2")
+        .bind(1, id)
+        .bind(2, std::int64_t{attempt})
+        .bind(3, slurm_job_id)
+        .run();
+  });
+}
+
+std::int64_t JobQueue::count_running_in_slurm() {
+  return read([&](SqliteDatabase& db) {
+    auto select = db.prepare(R"sql(
+      SELECT count(*) FROM jobs j JOIN attempts a ON a.job_id=j.id AND a.number=j.attempts
+      WHERE j.state='running' AND a.slurm_job_id IS NOT NULL)sql");
+    select.step();
+    return select.column_int(0);
+  });
+}
+
+bool JobQueue::end_crashed_attempt(JobId id, int max_crashes, const std::string& why) {
+  return write([&] {
+    end_attempt(id, "crashed");
+    auto crashes = db_.prepare(
+        "SELECT count(*) FROM attempts WHERE job_id=?1 AND outcome='crashed'");
+    crashes.bind(1, id);
+    crashes.step();
+    if (crashes.column_int(0) >= max_crashes) {
+      db_.prepare(with_now("UPDATE jobs SET state='failed', error=?2, eta_seconds=NULL, "
+                           "finished_at=NOW WHERE id=?1 AND state='running'"))
+          .bind(1, id)
+          .bind(2, why + "; that is " + std::to_string(crashes.column_int(0)) +
+                       " attempts cut off, the limit (--max-attempts), so it is not run again")
+          .run();
+      fail_jobs_with_dead_dependency();
+      return false;
+    }
+    db_.prepare(R"sql(
+      UPDATE jobs SET state='queued', progress=0, simulated_time=0, stage='',
+                      particle_steps_per_second=0, eta_seconds=NULL, started_at=NULL
+      WHERE id=?1 AND state='running')sql")
+        .bind(1, id)
+        .run();
+    return true;
   });
 }
 

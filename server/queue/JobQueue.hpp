@@ -27,6 +27,15 @@ struct RecoveryReport {
   int failed = 0;     // cut off by crashes max_crashes times already
 };
 
+// A running job's current attempt, as an executor whose runs outlive the daemon (Slurm) needs it.
+struct RunningAttempt {
+  JobId id = 0;
+  int number = 0;                           // the attempt's number (jobs.attempts)
+  std::optional<std::int64_t> slurm_job_id; // set once its batch job was submitted
+  std::optional<JobId> depends_on;
+  bool cancel_requested = false;
+};
+
 struct QueueSettings {
   // How long a write waits for a lock another connection holds before it fails as busy.
   std::chrono::milliseconds busy_timeout{5000};
@@ -78,6 +87,15 @@ class JobQueue {
   // For start-up: jobs left running by a daemon that stopped without finishing them. Their
   // attempts are recorded as crashed; a job whose attempts crashed max_crashes times is failed.
   RecoveryReport recover_interrupted(int max_crashes);
+  // The running jobs, oldest first, each with its current attempt.
+  std::vector<RunningAttempt> running_attempts();
+  void record_slurm_job(JobId id, int attempt, std::int64_t slurm_job_id);
+  // Running jobs whose current attempt is a Slurm job: an in-process daemon must not take them.
+  std::int64_t count_running_in_slurm();
+  // The current attempt was cut off by something other than the job (a node failure): it is
+  // recorded as crashed and the job queued again, or failed with why once max_crashes attempts
+  // crashed. Returns whether it was queued again.
+  bool end_crashed_attempt(JobId id, int max_crashes, const std::string& why);
   // How each attempt of a job ended: "running", "succeeded", "failed", "cancelled", "shutdown"
   // or "crashed", oldest first.
   std::vector<std::string> attempt_outcomes(JobId id);

@@ -38,7 +38,21 @@ WorkerPool::WorkerPool(JobQueue& queue, CaseRunner& runner, const ResultFolder& 
   }
 }
 
-WorkerPool::~WorkerPool() { stop_and_requeue(); }
+WorkerPool::~WorkerPool() { stop(); }
+
+std::string WorkerPool::recover(int max_attempts) {
+  if (const auto in_slurm = queue_.count_running_in_slurm(); in_slurm > 0) {
+    throw std::runtime_error("the job database has " + std::to_string(in_slurm) +
+                             " jobs running as Slurm batch jobs; start liqdemd with --executor "
+                             "slurm until they have ended, so they are neither lost nor run twice");
+  }
+  const auto recovered = queue_.recover_interrupted(max_attempts);
+  results_.clear_running();  // no run is going yet; whatever is there was cut off
+  if (recovered.requeued + recovered.cancelled + recovered.failed == 0) return "";
+  return "recovered jobs left running: " + std::to_string(recovered.requeued) +
+         " queued again, " + std::to_string(recovered.cancelled) + " cancelled, " +
+         std::to_string(recovered.failed) + " failed after too many attempts";
+}
 
 void WorkerPool::start() {
   std::lock_guard lock(mutex_);
@@ -59,7 +73,7 @@ void WorkerPool::interrupt(JobId id) {
   if (auto found = running_.find(id); found != running_.end()) found->second->cancel = true;
 }
 
-void WorkerPool::stop_and_requeue() {
+void WorkerPool::stop() {
   std::vector<std::thread> threads;
   {
     std::lock_guard lock(mutex_);

@@ -1,7 +1,7 @@
 #pragma once
-// N worker threads that claim jobs from the queue and run them through the CaseRunner, and one
-// progress writer that records their progress a few times per second and honours cancel
-// requests, so a run's own thread never waits on the database.
+// The in-process executor: N worker threads that claim jobs from the queue and run them through
+// the CaseRunner, and one progress writer that records their progress a few times per second
+// and honours cancel requests, so a run's own thread never waits on the database.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -16,6 +16,7 @@
 #include "core/run/CaseRunner.hpp"
 #include "server/ResultFolder.hpp"
 #include "server/queue/JobQueue.hpp"
+#include "server/workers/JobExecutor.hpp"
 
 namespace liqdem::service {
 
@@ -26,23 +27,28 @@ struct WorkerSettings {
   std::chrono::milliseconds record_retry_for{30000};
 };
 
-class WorkerPool {
+class WorkerPool final : public JobExecutor {
  public:
   WorkerPool(JobQueue& queue, CaseRunner& runner, const ResultFolder& results,
              WorkerSettings settings);
-  ~WorkerPool();
+  ~WorkerPool() override;
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  void start();
+  // Queues again the jobs a stopped daemon left running (their attempts count as crashed) and
+  // clears what their runs left in results/running. Throws if the database has jobs running in
+  // Slurm: only the Slurm executor may take those over.
+  std::string recover(int max_attempts) override;
+  void start() override;
   // Tells idle workers to look at the queue now (a job was submitted or finished).
-  void wake();
+  void wake() override;
   // Interrupts the run of a job whose cancel is recorded in the queue, if a worker runs it.
-  void interrupt(JobId id);
+  void interrupt(JobId id) override;
   // Stops claiming, interrupts every run and puts those jobs back in the queue; returns once
   // every worker has stopped. Idempotent.
-  void stop_and_requeue();
-  int worker_count() const { return settings_.workers; }
+  void stop() override;
+  int capacity() const override { return settings_.workers; }
+  std::string name() const override { return "workers"; }
 
  private:
   // What the run's thread and the progress writer share about one running job.

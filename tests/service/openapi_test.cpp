@@ -96,5 +96,29 @@ TEST_F(OpenApi, EveryDocumentedOperationAnswersWithADocumentedStatus) {
   }
 }
 
+// The Job schema both ways: every key a job's JSON has is a documented property, and every
+// documented property is in it, for a job submitted alone and for a sweep's child.
+TEST_F(OpenApi, JobJsonHasExactlyTheDocumentedProperties) {
+  std::set<std::string> documented;
+  for (const auto& [key, value] : document_.at("components").at("schemas").at("Job").at("properties").items()) {
+    documented.insert(key);
+  }
+  const auto alone = submit_ok(*client_, scripted_case(1, 1));
+  const nlohmann::json sweep{{"base", scripted_case(1, 1)},
+                             {"axes", {{{"pointer", "/test/steps"}, {"values", {1, 2}}}}}};
+  const auto created = post_json(*client_, "/v1/sweeps", sweep);
+  ASSERT_EQ(created.status, 201) << created.body.dump();
+  const std::int64_t child = created.body.at("jobs").at("children").at(1);
+  for (const auto id : {alone, child}) {
+    const auto job = get_json(*client_, "/v1/jobs/" + std::to_string(id)).body;
+    std::set<std::string> served;
+    for (const auto& [key, value] : job.items()) served.insert(key);
+    EXPECT_EQ(served, documented) << job.dump();
+  }
+  EXPECT_TRUE(get_json(*client_, "/v1/jobs/" + std::to_string(alone)).body.at("sweep_id").is_null());
+  EXPECT_EQ(get_json(*client_, "/v1/jobs/" + std::to_string(child)).body.at("sweep_id"),
+            created.body.at("id"));
+}
+
 }  // namespace
 }  // namespace liqdem::service

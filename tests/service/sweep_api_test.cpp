@@ -208,7 +208,7 @@ TEST(SweepMigration, AVersionOneDatabaseKeepsItsJobsAndGainsSweeps) {
   SqliteDatabase check(file, std::chrono::milliseconds(1000));
   auto version = check.prepare("PRAGMA user_version");
   version.step();
-  EXPECT_EQ(version.column_int(0), 3);
+  EXPECT_EQ(version.column_int(0), 4);
   JobQueue again(file);  // opening a current database changes nothing
   EXPECT_EQ(again.count(std::nullopt), 1);
 }
