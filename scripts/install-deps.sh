@@ -5,12 +5,16 @@
 # and python3-selenium run its browser test (ctest -L browser).
 #   --peers  also the peer DEM codes bench/peers/run_peers.sh compares against (not by default:
 #            they are large and only the benchmark needs them)
+#   --slurm  also slurm-wlm and munge, for the test against a real one-node Slurm
+#            (ctest -R slurm_end_to_end, label verification; docs/cluster.md)
 set -euo pipefail
 with_peers=0
+with_slurm=0
 for arg in "$@"; do
   case $arg in
     --peers) with_peers=1 ;;
-    *) echo "install-deps: unknown option '$arg' (known: --peers)" >&2; exit 2 ;;
+    --slurm) with_slurm=1 ;;
+    *) echo "install-deps: unknown option '$arg' (known: --peers, --slurm)" >&2; exit 2 ;;
   esac
 done
 packages=(
@@ -26,6 +30,9 @@ packages=(
 )
 if ((with_peers)); then
   packages+=(liggghts lammps openmpi-bin python3-numpy python3-scipy time)
+fi
+if ((with_slurm)); then
+  packages+=(slurm-wlm munge)
 fi
 missing=()
 for p in "${packages[@]}"; do

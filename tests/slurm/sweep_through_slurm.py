@@ -26,7 +26,7 @@ import urllib.request
 from pathlib import Path
 
 # Table columns that come from the run itself; wall_seconds and job ids differ by nature.
-COMPARED = ["index", "values", "state", "stage", "cyclic_stress_ratio", "cycles_applied", "liquefied",
+COMPARED = ["child", "values", "state", "stage", "cyclic_stress_ratio", "cycles_applied", "liquefied",
             "cycles_to_liquefaction", "max_pore_pressure_ratio", "max_double_amplitude_strain", "error"]
 
 
@@ -138,7 +138,7 @@ def long_case(base):
     """The tiny torsion case sheared for many cycles without stopping: still running when cancelled."""
     case = copy.deepcopy(base)
     case["name"] = "torsion_tiny_long"
-    case["stages"][1]["control"]["cycles"] = 1000
+    case["stages"][1]["control"]["cycles"] = 100
     case["stages"][1]["liquefaction"]["stop"] = False
     return case
 
@@ -171,15 +171,6 @@ def end_to_end(args):
     sweep_id = created["id"]
     jobs = created["jobs"]["preparations"] + created["jobs"]["children"]
 
-    # The long job runs in Slurm, then is cancelled: scancel, and cancelled in the queue.
-    wait_for("the long job to run in Slurm",
-             lambda: any(state == "RUNNING" for _, state in slurm_jobs_of(long_job)), 120)
-    daemon.api(f"/v1/jobs/{long_job}/cancel", {})
-    wait_for("the long job to end cancelled",
-             lambda: daemon.api(f"/v1/jobs/{long_job}")["state"] == "cancelled", 60)
-    check([state for _, state in slurm_jobs_of(long_job)] == ["CANCELLED"],
-          f"the long job's Slurm jobs: {slurm_jobs_of(long_job)}")
-
     # SIGKILL mid-sweep: once a shear child runs in Slurm while others have not finished.
     def mid_sweep():
         status = sweep_state(daemon, sweep_id)
@@ -188,6 +179,16 @@ def end_to_end(args):
     daemon.kill()
     print(f"SIGKILLed liqdemd mid-sweep: Slurm holds {sum(1 for j in jobs if slurm_jobs_of(j))} of the sweep's jobs")
     daemon = Daemon(args, data, "liqdemd-2.log")
+
+    # The long job runs in Slurm; cancelled through the restarted daemon: scancel, then
+    # cancelled in the queue.
+    wait_for("the long job to run in Slurm",
+             lambda: any(state == "RUNNING" for _, state in slurm_jobs_of(long_job)), 240)
+    daemon.api(f"/v1/jobs/{long_job}/cancel", {})
+    wait_for("the long job to end cancelled",
+             lambda: daemon.api(f"/v1/jobs/{long_job}")["state"] == "cancelled", 60)
+    check([state for _, state in slurm_jobs_of(long_job)] == ["CANCELLED"],
+          f"the long job's Slurm jobs: {slurm_jobs_of(long_job)}")
     try:
         status = wait_for("the sweep to finish", lambda: (lambda s: s if finished(s) else None)(sweep_state(daemon, sweep_id)), 480)
         check(status["state"] == "succeeded", f"the sweep ended {status['state']}: {json.dumps(status)}")
@@ -205,7 +206,7 @@ def end_to_end(args):
         for slurm_row, local_row in zip(rows, local_rows):
             for key in COMPARED:
                 check(slurm_row.get(key) == local_row.get(key),
-                      f"child {local_row['index']}: {key} is {slurm_row.get(key)!r} through Slurm, {local_row.get(key)!r} locally")
+                      f"child {local_row['child']}: {key} is {slurm_row.get(key)!r} through Slurm, {local_row.get(key)!r} locally")
     finally:
         daemon.stop()
     log_two = (work / "liqdemd-2.log").read_text()
@@ -233,9 +234,14 @@ def load(args):
         check(once == len(children), f"{len(children) - once} children had other than one Slurm job")
     finally:
         daemon.stop()
+    figures = overheads(work / "liqdemd-load.log")
+    cpus = os.cpu_count()
+    run = statistics.median(f[1] for f in figures)
     print(f"load: {len(children)} children through Slurm in {elapsed:.1f} s "
           f"({elapsed / len(children):.2f} s per child), all succeeded, each one Slurm job")
-    print_overheads(overheads(work / "liqdemd-load.log"), "overhead per job")
+    print(f"a CPU of the {cpus}-CPU node per child: {elapsed * cpus / len(children):.2f} s, of which the run "
+          f"(liqdem run in its batch script) median {run:.2f} s; the rest is Slurm's and liqdemd's overhead")
+    print_overheads(figures, "overhead per job (sbatch to start includes the wait for a free CPU)")
 
 
 def main():
