@@ -4,9 +4,11 @@
 Default run: a small sweep of the tiny torsion case (2 CSR x 2 seeds, so 2 specimens packed once
 each and 4 shear children chained to them), run first here with `liqdem sweep run` as the
 reference, then through the daemon in Slurm mode, with a long job beside it that is cancelled
-while it runs in Slurm, and the daemon SIGKILLed mid-sweep and started again. Checked: the sweep
+while it runs in Slurm, the daemon SIGKILLed mid-sweep and started again, and a running child
+requeued by Slurm. Checked: the sweep
 succeeds, every job has exactly one attempt and exactly one Slurm job (none submitted twice),
-the cancelled job ends cancelled in the queue and in Slurm, and the table equals the local one.
+the cancelled job ends cancelled in the queue and in Slurm, a child requeued by Slurm mid-run
+(scontrol requeue) stays one attempt, and the table equals the local one.
 
 --load SWEEP: instead, that sweep (bench/sweep_load.json) through the Slurm executor, all
 children accounted for. Both print the per-job overhead the daemon logged (sbatch to start,
@@ -189,6 +191,21 @@ def end_to_end(args):
              lambda: daemon.api(f"/v1/jobs/{long_job}")["state"] == "cancelled", 60)
     check([state for _, state in slurm_jobs_of(long_job)] == ["CANCELLED"],
           f"the long job's Slurm jobs: {slurm_jobs_of(long_job)}")
+    # A Slurm requeue of a running child (as after a node failure with JobRequeue): Slurm runs
+    # the same batch job again; for liqdemd it stays one attempt.
+    def running_child():
+        for job_id in created["jobs"]["children"]:
+            for slurm_id, state in slurm_jobs_of(job_id):
+                if state == "RUNNING":
+                    return slurm_id
+        return None
+    def requeue_one():  # a child may end between the listing and the requeue: try the next
+        slurm_id = running_child()
+        if slurm_id and subprocess.run(["scontrol", "requeue", str(slurm_id)], timeout=30).returncode == 0:
+            return slurm_id
+        return None
+    requeued = wait_for("a child running in Slurm to requeue", requeue_one, 240, interval=1)
+    print(f"requeued Slurm job {requeued} with scontrol requeue")
     try:
         status = wait_for("the sweep to finish", lambda: (lambda s: s if finished(s) else None)(sweep_state(daemon, sweep_id)), 480)
         check(status["state"] == "succeeded", f"the sweep ended {status['state']}: {json.dumps(status)}")
@@ -200,6 +217,9 @@ def end_to_end(args):
             in_slurm = slurm_jobs_of(job_id)
             check([state for _, state in in_slurm] == ["COMPLETED"],
                   f"job {job_id} has these Slurm jobs (exactly one COMPLETED expected): {in_slurm}")
+        shown = subprocess.run(["scontrol", "--oneliner", "show", "job", str(requeued)], check=True,
+                               capture_output=True, text=True, timeout=30).stdout
+        check("Restarts=1" in shown, f"Slurm job {requeued} was not run again after the requeue: {shown}")
         table = daemon.api(f"/v1/sweeps/{sweep_id}/table?format=json")
         rows = table["rows"]
         check(len(rows) == len(local_rows), f"{len(rows)} rows through Slurm, {len(local_rows)} locally")
@@ -212,7 +232,8 @@ def end_to_end(args):
     log_two = (work / "liqdemd-2.log").read_text()
     check("re-attaching to the jobs left running" in log_two, "the restarted daemon did not re-attach")
     print(f"through Slurm: {len(jobs)} jobs of the sweep and 1 cancelled in {time.monotonic() - started:.1f} s, "
-          "every job one attempt and one Slurm job, the table equal to the local one")
+          "every job one attempt and one Slurm job (one of them requeued by Slurm and run twice), "
+          "the table equal to the local one")
     print_overheads(overheads(work / "liqdemd-1.log", work / "liqdemd-2.log"), "overhead per job")
 
 
