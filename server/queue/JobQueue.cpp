@@ -47,6 +47,16 @@ JobRecord read_job(const SqliteStatement& row) {
   return job;
 }
 
+// A running job back to queued, its progress cleared (inside a write transaction).
+void put_back(SqliteDatabase& db, JobId id) {
+  db.prepare(R"sql(
+    UPDATE jobs SET state='queued', progress=0, simulated_time=0, stage='',
+                    particle_steps_per_second=0, eta_seconds=NULL, started_at=NULL
+    WHERE id=?1 AND state='running')sql")
+      .bind(1, id)
+      .run();
+}
+
 }  // namespace
 
 JobQueue::JobQueue(const std::filesystem::path& db_file, QueueSettings settings)
@@ -417,12 +427,7 @@ bool JobQueue::end_crashed_attempt(JobId id, int max_crashes, const std::string&
       fail_jobs_with_dead_dependency();
       return false;
     }
-    db_.prepare(R"sql(
-      UPDATE jobs SET state='queued', progress=0, simulated_time=0, stage='',
-                      particle_steps_per_second=0, eta_seconds=NULL, started_at=NULL
-      WHERE id=?1 AND state='running')sql")
-        .bind(1, id)
-        .run();
+    put_back(db_, id);
     return true;
   });
 }
@@ -435,12 +440,7 @@ void JobQueue::finish_cancelled(JobId id) { finish(id, JobState::cancelled, "");
 
 void JobQueue::requeue(JobId id) {
   write([&] {
-    db_.prepare(R"sql(
-      UPDATE jobs SET state='queued', progress=0, simulated_time=0, stage='',
-                      particle_steps_per_second=0, eta_seconds=NULL, started_at=NULL
-      WHERE id=?1 AND state='running')sql")
-        .bind(1, id)
-        .run();
+    put_back(db_, id);
     end_attempt(id, "shutdown");
   });
 }
