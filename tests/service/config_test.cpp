@@ -85,6 +85,32 @@ TEST(DaemonConfig, OutOfRangeValuesAreRefused) {
   EXPECT_THROW(parse({"--max-attempts", "0"}), std::invalid_argument);
 }
 
+TEST(DaemonConfig, SlurmExecutorSettings) {
+  EXPECT_EQ(parse({}).executor, "workers");
+  const auto config = parse({"--executor", "slurm", "--workers", "5000", "--slurm-partition", "short",
+                             "--slurm-account", "geo", "--slurm-time", "2:00:00",
+                             "--slurm-cpus-per-job", "4", "--slurm-liqdem", "bin/liqdem"});
+  EXPECT_EQ(config.executor, "slurm");
+  EXPECT_EQ(config.workers, 5000) << "jobs in Slurm at once are not bounded by this machine";
+  EXPECT_EQ(config.slurm_partition, "short");
+  EXPECT_EQ(config.slurm_account, "geo");
+  EXPECT_EQ(config.slurm_time, "2:00:00");
+  EXPECT_EQ(config.slurm_cpus_per_job, 4);
+  EXPECT_EQ(slurm_liqdem(config), std::filesystem::absolute("bin/liqdem"));
+  const auto refusal = [](const std::vector<std::string>& args) {
+    try {
+      parse(args);
+    } catch (const std::invalid_argument& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal({"--executor", "pbs"}), "executor must be workers or slurm, got pbs");
+  EXPECT_EQ(refusal({"--workers", "5000"}), "workers must be 1..256, got 5000");
+  EXPECT_EQ(refusal({"--executor", "slurm", "--slurm-cpus-per-job", "0"}),
+            "slurm-cpus-per-job must be 1..4096, got 0");
+}
+
 TEST(DaemonConfig, LoopbackAddresses) {
   for (const auto* address : {"127.0.0.1", "127.4.5.6", "::1", "localhost"}) {
     EXPECT_TRUE(is_loopback_address(address)) << address;
