@@ -1,9 +1,12 @@
 #include "bench/SettledBed.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numeric>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,9 +29,10 @@ ContactParameters peer_contact() {
   return c;
 }
 
-Simulation make_simulation(const Bed& bed, int threads) {
+Simulation make_simulation(const Bed& bed, int threads, long long reorder_interval) {
   SimulationSettings s;
   s.threads = threads;
+  s.reorder_interval = reorder_interval;
   s.time_step = kTimeStep;
   s.neighbour_skin = 0.4e-3;  // the peers' skin: 0.2 x median diameter
   const Vec3 lo = bed.domain.lo, hi = bed.domain.hi;
@@ -36,6 +40,17 @@ Simulation make_simulation(const Bed& bed, int threads) {
                                PlaneWall("y_hi", hi, -Vec3::UnitY()),
                                PlaneWall("base", lo, Vec3::UnitZ())};
   return Simulation(bed.domain, bed.particles, peer_contact(), std::move(walls), s);
+}
+
+void shuffle_order(Bed& bed, std::uint64_t seed) {
+  ParticleArrays& p = bed.particles;
+  std::vector<std::uint32_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::mt19937_64 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  ParticleArrays shuffled;
+  for (std::uint32_t i : order) shuffled.add(p.position[i], p.radius[i], kDensity, p.velocity[i]);
+  p = std::move(shuffled);
 }
 
 namespace {

@@ -21,8 +21,12 @@ struct Bed {
 // The peers' contact parameters (restitution 0.5, friction 0.5, ks = kn).
 ContactParameters peer_contact();
 
-// The bed's box with walls y_lo, y_hi and base, the peers' step (kTimeStep) and skin.
-Simulation make_simulation(const Bed& bed, int threads);
+// The bed's box with walls y_lo, y_hi and base, the peers' step (kTimeStep) and skin; a spatial
+// reorder of the particles every reorder_interval steps (0: never; SimulationSettings).
+Simulation make_simulation(const Bed& bed, int threads, long long reorder_interval = 0);
+
+// The bed's particles in a random order (seeded), as after long mixing or from another code.
+void shuffle_order(Bed& bed, std::uint64_t seed);
 
 // Deposited until the rms speed falls below kSettledVrms, cached in cache_dir as
 // settled_bed_<n>.bin so later runs time the same bed without depositing again.

@@ -4,6 +4,7 @@
 // settled bed at 1 and 2 threads (--tiles builds a large bed from copies of a small one). With
 // --peers it runs LAMMPS and LIGGGHTS on the same case and prints the ratios.
 #include <CLI/CLI.hpp>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
@@ -14,6 +15,8 @@
 #include <vector>
 
 #include "bench/SettledBed.hpp"
+#include "core/integration/SpatialOrder.hpp"
+#include "core/output/ResultWriter.hpp"
 
 using namespace liqdem;
 using namespace liqdem::bench;
@@ -26,8 +29,34 @@ struct Timing {
   std::size_t builds;  // neighbour-list builds during the timed steps
 };
 
-Timing time_steps(const Bed& bed, int threads, long long steps) {
-  Simulation sim = make_simulation(bed, threads);
+double peak_rss_kb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss);
+}
+
+// A snapshot and a final state of the simulation's particles, in id order as a run writes them,
+// while the simulation is alive; prints what the writer adds to the process's peak memory.
+void write_result(const Simulation& sim, const std::string& file) {
+  const double before = peak_rss_kb();
+  {
+    RestartState state;
+    state.time = sim.time();
+    state.step = sim.steps_done();
+    state.particles = sim.particles();
+    apply_order(state.particles, id_order(state.particles));
+    ResultWriter out(file);
+    out.write_snapshot(sim.time(), state.particles);
+    out.write_final_state(state);
+    out.close();
+  }
+  const double n = static_cast<double>(sim.particles().size());
+  std::printf("result writer (%s): peak RSS %.3f -> %.3f KB per particle\n", file.c_str(), before / n,
+              peak_rss_kb() / n);
+}
+
+Timing time_steps(const Bed& bed, int threads, long long steps, long long reorder, const std::string& result) {
+  Simulation sim = make_simulation(bed, threads, reorder);
   sim.run(200);  // lists built, history warmed, caches hot
   const std::size_t builds = sim.neighbours().builds();
   const std::clock_t cpu_start = std::clock();
@@ -36,6 +65,7 @@ Timing time_steps(const Bed& bed, int threads, long long steps) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const double particle_steps = static_cast<double>(bed.particles.size()) * steps;
+  if (!result.empty()) write_result(sim, result);
   return {particle_steps / s, particle_steps / cpu, sim.neighbours().builds() - builds};
 }
 
@@ -72,6 +102,9 @@ int main(int argc, char** argv) {
   std::string cache = "bench-cache";
   std::string peers_script;
   int tiles = 1;
+  std::uint64_t shuffle_seed = 0;
+  long long reorder = 0;
+  std::string result_file;
   app.add_option("--sizes", sizes, "particle counts")->delimiter(',');
   app.add_option("--threads", thread_counts, "thread counts to time; the speed-up is against the first")
       ->delimiter(',');
@@ -79,19 +112,32 @@ int main(int argc, char** argv) {
   app.add_option("--cache", cache, "folder for settled beds");
   app.add_option("--tiles", tiles, "each bed is tiles x tiles copies of a settled bed of N / tiles^2 (bench/SettledBed.hpp)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--shuffle", shuffle_seed,
+                 "shuffle the bed's particle order with this seed before timing (0: keep the deposited order)");
+  app.add_option("--reorder", reorder,
+                 "reorder the particles in space every this many steps (SimulationSettings::reorder_interval; 0: never)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--result", result_file,
+                 "after each timing, write a snapshot and a final state to this result file and print the "
+                 "peak memory before and after");
   app.add_option("--peers", peers_script, "run this peer script (bench/peers/run_peers.sh) too");
   CLI11_PARSE(app, argc, argv);
 
-  std::printf("%8s %8s %14s %10s %14s %8s\n", "N", "threads", "psps", "speed-up", "cpu-psps",
-              "builds");
+  std::printf("order: %s, reorder every %lld steps\n",
+              shuffle_seed ? ("shuffled (seed " + std::to_string(shuffle_seed) + ")").c_str() : "as deposited", reorder);
+  std::printf("%8s %8s %14s %10s %14s %8s %12s\n", "N", "threads", "psps", "speed-up", "cpu-psps",
+              "builds", "peakRSS-KB/N");
   std::map<std::size_t, std::map<int, double>> ours;
   for (std::size_t n : sizes) {
-    const Bed bed = tiles == 1 ? settled_bed(n, cache) : tiled_bed(n, tiles, cache);
+    Bed bed = tiles == 1 ? settled_bed(n, cache) : tiled_bed(n, tiles, cache);
+    if (shuffle_seed) shuffle_order(bed, shuffle_seed);
     for (int threads : thread_counts) {
-      const Timing t = time_steps(bed, threads, steps);
+      const Timing t = time_steps(bed, threads, steps, reorder, result_file);
       ours[n][threads] = t.psps;
-      std::printf("%8zu %8d %14.3e %10.2f %14.3e %8zu\n", n, threads, t.psps,
-                  t.psps / ours[n][thread_counts.front()], t.cpu_psps, t.builds);
+      // The process's peak so far: the figure of the largest bed when it runs alone or first.
+      std::printf("%8zu %8d %14.3e %10.2f %14.3e %8zu %12.3f\n", n, threads, t.psps,
+                  t.psps / ours[n][thread_counts.front()], t.cpu_psps, t.builds,
+                  peak_rss_kb() / static_cast<double>(n));
       std::fflush(stdout);
     }
   }

@@ -37,6 +37,10 @@ struct ParticleArrays {
   std::vector<double> inv_inertia;  // 0 likewise
   std::vector<ParticleType> type;
   std::vector<std::int32_t> group;  // rigid group index, -1 when the particle moves freely
+  // Index the particle was added at: the simulation may reorder the arrays in space
+  // (core/integration/SpatialOrder.hpp), and results and restarts name particles by it.
+  // A new field must be added to apply_order there too (a static_assert below counts them).
+  std::vector<std::uint32_t> id;
 
   std::size_t size() const { return radius.size(); }
 
@@ -53,6 +57,7 @@ struct ParticleArrays {
     inv_inertia.push_back(1.0 / (0.4 * m * r * r));  // solid sphere: I = 2/5 m r^2
     type.push_back(ParticleType::Free);
     group.push_back(-1);
+    id.push_back(static_cast<std::uint32_t>(id.size()));
   }
 
   double volume(std::size_t i) const {
@@ -60,5 +65,7 @@ struct ParticleArrays {
     return 4.0 / 3.0 * std::numbers::pi * r * r * r;
   }
 };
+static_assert(sizeof(ParticleArrays) == 12 * sizeof(std::vector<double>),
+              "a new per-particle array must be reordered in core/integration/SpatialOrder.cpp");
 
 }  // namespace liqdem

@@ -9,6 +9,7 @@
 
 #include "core/contact/CundallContact.hpp"
 #include "core/contact/NeighbourSkin.hpp"
+#include "core/integration/SpatialOrder.hpp"
 #include "core/integration/StableTimeStep.hpp"
 
 namespace liqdem {
@@ -22,6 +23,20 @@ Simulation::Simulation(Domain domain, ParticleArrays particles, const ContactPar
       settings_(settings),
       neighbours_(settings.neighbour_skin > 0 ? settings.neighbour_skin : default_neighbour_skin(particles_.radius)) {
   threads_ = settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
+  {
+    // Results and restarts name particles by id, so the ids must be 0 .. n-1, each once.
+    std::vector<char> seen(particles_.size(), 0);
+    bool ids_ok = particles_.id.size() == particles_.size();
+    for (std::size_t i = 0; ids_ok && i < particles_.id.size(); ++i) {
+      const std::uint32_t id = particles_.id[i];
+      ids_ok = id < seen.size() && !seen[id];
+      if (ids_ok) seen[id] = 1;
+    }
+    if (!ids_ok)
+      throw std::invalid_argument("simulation: particle ids must name 0 .. " + std::to_string(particles_.size()) +
+                                  " - 1 once each");
+  }
+  if (settings_.reorder_interval < 0) throw std::invalid_argument("reorder_interval must be >= 0 steps");
   contact_.prepare(particles_);
   if (!(settings_.time_step_safety > 0 && settings_.time_step_safety <= 1))
     throw std::invalid_argument("time_step_safety must lie in (0, 1]");
@@ -113,6 +128,15 @@ void Simulation::prepare() {
   group_eval_.resize(groups_.size());
   spill_.assign(loop_threads_, ThreadSpill{{}, {}, std::vector<Vec3>(walls_.size())});
   range_max_d2_.assign(loop_threads_, 0.0);
+  // A continued run takes the order its springs were saved in before the list is built.
+  if (pending_history_ && !pending_history_->order.empty()) {
+    const std::vector<std::uint32_t>& order = pending_history_->order;
+    if (order.size() != n) throw std::invalid_argument("contact history: order names a different particle count");
+    const std::vector<std::uint32_t> at = inverse_order(particles_.id);  // at[id] = index
+    std::vector<std::uint32_t> new_to_old(n);
+    for (std::size_t k = 0; k < n; ++k) new_to_old[k] = at[order[k]];
+    reorder_particles(new_to_old);
+  }
   rebuild_neighbours();
   if (pending_history_) apply_history();
   prepared_ = true;
@@ -134,8 +158,22 @@ void Simulation::prepare() {
   }
 }
 
+bool Simulation::reorder_due() const {
+  // Never while preparing: a continued run must keep the order it was saved in.
+  const long long every = settings_.reorder_interval;
+  return prepared_ && every > 0 && steps_ % every == 0 && models_.empty();
+}
+
 void Simulation::rebuild_neighbours() {
-  neighbours_.build(particles_, domain_, loop_threads_);
+  if (reorder_due()) {
+    const double r_max = *std::max_element(particles_.radius.begin(), particles_.radius.end());
+    const PairSprings springs =
+        reorder_particles(spatial_order(particles_, domain_, 2.0 * r_max + neighbours_.skin()));
+    neighbours_.build(particles_, domain_, loop_threads_);
+    set_pair_springs(springs);
+  } else {
+    neighbours_.build(particles_, domain_, loop_threads_);
+  }
   // Spring and dashpot constants change only with the pair, so they are computed here rather
   // than in every step's contact loop.
   const ParticleArrays& p = particles_;
@@ -235,7 +273,47 @@ double Simulation::kick_drift_range(int t) {
 }
 
 bool Simulation::list_outlived() const {
-  return neighbours_.displacement_exceeds_skin(*std::max_element(range_max_d2_.begin(), range_max_d2_.end()));
+  return reorder_due() ||
+         neighbours_.displacement_exceeds_skin(*std::max_element(range_max_d2_.begin(), range_max_d2_.end()));
+}
+
+Simulation::PairSprings Simulation::reorder_particles(std::span<const std::uint32_t> new_to_old) {
+  const std::size_t n = particles_.size();
+  const std::vector<std::uint32_t> old_to_new = inverse_order(new_to_old);
+  PairSprings springs;
+  const NeighbourList& nl = neighbours_;
+  for (std::size_t i = 0; i + 1 < nl.first.size(); ++i)
+    for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k) {
+      if (nl.shear[k].squaredNorm() == 0) continue;
+      const std::uint32_t a = old_to_new[i], b = old_to_new[nl.neighbour[k]];
+      // The spring is j's displacement relative to i: seen from j it is reversed.
+      springs.pairs.insert(springs.pairs.end(), {std::min(a, b), std::max(a, b)});
+      springs.shear.push_back(a < b ? nl.shear[k] : Vec3(-nl.shear[k]));
+    }
+  // The old list names the old indices: nothing of it may carry over into the next build.
+  neighbours_.first.clear();
+  neighbours_.neighbour.clear();
+  neighbours_.image.clear();
+  neighbours_.shear.clear();
+  apply_order(particles_, new_to_old);
+  for (std::vector<Vec3>* v : {&velocity_eval_, &angular_eval_})
+    if (v->size() == n) apply_order(*v, new_to_old);
+  for (PlaneWall& w : walls_)
+    if (w.shear.size() == n) apply_order(w.shear, new_to_old);
+  for (RigidGroup& g : groups_)
+    for (std::uint32_t& m : g.members) m = old_to_new[m];
+  contact_.prepare(particles_);  // it keeps per-particle stiffness
+  return springs;
+}
+
+void Simulation::set_pair_springs(const PairSprings& springs) {
+  NeighbourList& nl = neighbours_;
+  for (std::size_t c = 0; c < springs.shear.size(); ++c) {
+    const std::uint32_t i = springs.pairs[2 * c], j = springs.pairs[2 * c + 1];
+    const auto begin = nl.neighbour.begin() + nl.first[i], end = nl.neighbour.begin() + nl.first[i + 1];
+    const auto it = std::lower_bound(begin, end, j);
+    if (it != end && *it == j) nl.shear[it - nl.neighbour.begin()] = springs.shear[c];
+  }
 }
 
 void Simulation::kick_drift() {
@@ -472,14 +550,22 @@ void Simulation::run(long long steps) {
 ContactHistory Simulation::contact_history() const {
   ContactHistory h;
   const NeighbourList& nl = neighbours_;
+  const std::vector<std::uint32_t>& id = particles_.id;
   for (std::size_t i = 0; i + 1 < nl.first.size(); ++i)
     for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k)
       if (nl.shear[k].squaredNorm() > 0) {
-        h.pairs.push_back(static_cast<std::int32_t>(i));
-        h.pairs.push_back(static_cast<std::int32_t>(nl.neighbour[k]));
-        h.shear.push_back(nl.shear[k]);
+        const std::uint32_t a = id[i], b = id[nl.neighbour[k]];
+        h.pairs.push_back(static_cast<std::int32_t>(std::min(a, b)));
+        h.pairs.push_back(static_cast<std::int32_t>(std::max(a, b)));
+        h.shear.push_back(a < b ? nl.shear[k] : Vec3(-nl.shear[k]));
       }
-  for (const PlaneWall& w : walls_) h.wall_shear.push_back(w.shear);
+  const bool in_id_order = std::is_sorted(id.begin(), id.end());
+  for (const PlaneWall& w : walls_) {
+    h.wall_shear.push_back(w.shear);
+    if (!in_id_order && w.shear.size() == id.size())
+      for (std::size_t i = 0; i < id.size(); ++i) h.wall_shear.back()[id[i]] = w.shear[i];
+  }
+  if (!in_id_order) h.order = id;
   return h;
 }
 
@@ -492,18 +578,21 @@ void Simulation::restore_contact_history(ContactHistory history) {
 
 void Simulation::apply_history() {
   const ContactHistory& h = *pending_history_;
-  NeighbourList& nl = neighbours_;
   const std::size_t n = particles_.size();
+  const std::vector<std::uint32_t>& id = particles_.id;
+  const std::vector<std::uint32_t> at = inverse_order(id);  // at[id] = index
+  PairSprings springs;
   for (std::size_t c = 0; c < h.shear.size(); ++c) {
-    const auto i = static_cast<std::size_t>(h.pairs[2 * c]);
-    const auto j = static_cast<std::uint32_t>(h.pairs[2 * c + 1]);
-    if (i >= n || j >= n) throw std::invalid_argument("contact history: particle index out of range");
-    const auto begin = nl.neighbour.begin() + nl.first[i], end = nl.neighbour.begin() + nl.first[i + 1];
-    const auto it = std::lower_bound(begin, end, j);
-    if (it != end && *it == j) nl.shear[it - nl.neighbour.begin()] = h.shear[c];
+    const auto a = static_cast<std::size_t>(h.pairs[2 * c]), b = static_cast<std::size_t>(h.pairs[2 * c + 1]);
+    if (a >= n || b >= n) throw std::invalid_argument("contact history: particle id out of range");
+    const std::uint32_t i = at[a], j = at[b];
+    springs.pairs.insert(springs.pairs.end(), {std::min(i, j), std::max(i, j)});
+    springs.shear.push_back(i < j ? h.shear[c] : Vec3(-h.shear[c]));
   }
+  set_pair_springs(springs);
   for (std::size_t w = 0; w < std::min(walls_.size(), h.wall_shear.size()); ++w)
-    if (h.wall_shear[w].size() == n) walls_[w].shear = h.wall_shear[w];
+    if (h.wall_shear[w].size() == n)
+      for (std::size_t i = 0; i < n; ++i) walls_[w].shear[i] = h.wall_shear[w][id[i]];
   pending_history_.reset();
 }
 

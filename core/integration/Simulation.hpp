@@ -1,6 +1,7 @@
 #pragma once
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "core/boundaries/PlaneWall.hpp"
@@ -20,13 +21,21 @@ struct SimulationSettings {
   double time_step = 0;            // s; 0 picks time_step_safety x the stable limit
   double time_step_safety = 0.5;   // fraction of the stable limit used by default
   int threads = 0;                 // 0: OpenMP's default
+  // Steps between spatial reorders of the particles (core/integration/SpatialOrder.hpp), done at
+  // the neighbour rebuild of each step whose count of steps done is a multiple; 0: never. Only a
+  // run without step models reorders (they keep per-particle state that would not follow).
+  long long reorder_interval = 0;
 };
 
-// Shear springs of a run, to continue it exactly from a result file.
+// Shear springs of a run, to continue it exactly from a result file. Particles are named by
+// their id (ParticleArrays::id), whatever order the simulation holds them in.
 struct ContactHistory {
-  std::vector<std::int32_t> pairs;          // i, j of each touching pair, row by row
+  std::vector<std::int32_t> pairs;          // ids i < j of each touching pair
   std::vector<Vec3> shear;                  // the pair's tangential spring
-  std::vector<std::vector<Vec3>> wall_shear;  // per wall (in order), per particle
+  std::vector<std::vector<Vec3>> wall_shear;  // per wall (in order), per particle in id order
+  // The ids in the simulation's order when it has reordered its particles (empty: id order), so
+  // a continued run sums its forces in the same order and repeats bit for bit.
+  std::vector<std::uint32_t> order;
 };
 
 struct EnergyBudget {
@@ -156,6 +165,18 @@ class Simulation {
   void sum_group_forces();
   void finish_kick();
   void rebuild_neighbours();
+  // A spatial reorder is due at this rebuild (SimulationSettings::reorder_interval).
+  bool reorder_due() const;
+  // Tangential springs of touching pairs, as (i, j) with i < j, and the pairs' springs.
+  struct PairSprings {
+    std::vector<std::uint32_t> pairs;
+    std::vector<Vec3> shear;
+  };
+  // Moves every particle to new_to_old's place (core/integration/SpatialOrder.hpp) with all that
+  // names particles by index (walls' springs, groups' members, the step's predicted velocities);
+  // returns the pair springs in the new indices, to set once the list is built again.
+  PairSprings reorder_particles(std::span<const std::uint32_t> new_to_old);
+  void set_pair_springs(const PairSprings& springs);
   void apply_history();
   // Free components gain a_dt x acceleration; prescribed ones take their value at `time`.
   void advance_group_velocities(double a_dt, double time);
