@@ -290,11 +290,12 @@ Simulation::PairSprings Simulation::reorder_particles(std::span<const std::uint3
       springs.pairs.insert(springs.pairs.end(), {std::min(a, b), std::max(a, b)});
       springs.shear.push_back(a < b ? nl.shear[k] : Vec3(-nl.shear[k]));
     }
-  // The old list names the old indices: nothing of it may carry over into the next build.
-  neighbours_.first.clear();
-  neighbours_.neighbour.clear();
-  neighbours_.image.clear();
-  neighbours_.shear.clear();
+  // The old list names the old indices: nothing of it may carry over into the next build. Its
+  // memory goes too, or it would stay allocated beside the new list's.
+  neighbours_.first = {};
+  neighbours_.neighbour = {};
+  neighbours_.image = {};
+  neighbours_.shear = {};
   apply_order(particles_, new_to_old);
   for (std::vector<Vec3>* v : {&velocity_eval_, &angular_eval_})
     if (v->size() == n) apply_order(*v, new_to_old);
