@@ -1,6 +1,7 @@
 #include "core/output/ResultReader.hpp"
 
 #include <functional>
+#include <numeric>
 #include <sstream>
 
 #include "core/output/ResultLayout.hpp"
@@ -151,6 +152,9 @@ RestartState ResultReader::final_state() const {
   }
   p.group = file_.read<std::int32_t>(f + "/group");
   expect_n("group", p.group.size());
+  // The file holds the particles in id order (a simulation that reorders them writes them so).
+  p.id.resize(n);
+  std::iota(p.id.begin(), p.id.end(), 0u);
 
   const std::string root = result_layout::final_arrays;
   std::function<void(const std::string&)> collect = [&](const std::string& relative) {
