@@ -74,7 +74,7 @@ print("particle-steps per second, median of the rounds (OMP_WAIT_POLICY=passive)
 print(f"{'N':>7} {'load':>9} {'liqdem 1':>9} {'liqdem 2':>9} {'2/1':>5} {'LAMMPS 1':>9} {'LAMMPS 2':>9} "
       f"{'LIGGGHTS 1':>10} {'LIGGGHTS 2':>10} {'vs LAMMPS 1':>11} {'vs LAMMPS 2':>11}")
 for n in sizes:
-    l = loads[n]
+    l = loads[n] or [float("nan")]
     s21, _ = ratio(psps[("liqdem", n, 2)], psps[("liqdem", n, 1)])
     v1, k1 = ratio(psps[("liqdem", n, 1)], psps[("lammps", n, 1)])
     v2, k2 = ratio(psps[("liqdem", n, 2)], psps[("lammps", n, 2)])
