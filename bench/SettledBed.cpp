@@ -1,10 +1,13 @@
 #include "bench/SettledBed.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <numeric>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -27,9 +30,10 @@ ContactParameters peer_contact() {
   return c;
 }
 
-Simulation make_simulation(const Bed& bed, int threads) {
+Simulation make_simulation(const Bed& bed, int threads, long long reorder_interval) {
   SimulationSettings s;
   s.threads = threads;
+  s.reorder_interval = reorder_interval;
   s.time_step = kTimeStep;
   s.neighbour_skin = 0.4e-3;  // the peers' skin: 0.2 x median diameter
   const Vec3 lo = bed.domain.lo, hi = bed.domain.hi;
@@ -41,8 +45,9 @@ Simulation make_simulation(const Bed& bed, int threads) {
   return sim;
 }
 
-BedTiming time_steps(const Bed& bed, int threads, long long steps) {
-  Simulation sim = make_simulation(bed, threads);
+BedTiming time_steps(const Bed& bed, int threads, long long steps, long long reorder_interval,
+                     const std::function<void(const Simulation&)>& after_timing) {
+  Simulation sim = make_simulation(bed, threads, reorder_interval);
   sim.run(200);  // lists built, history warmed, caches hot
   const std::size_t builds = sim.neighbours().builds();
   const std::clock_t cpu_start = std::clock();
@@ -51,7 +56,19 @@ BedTiming time_steps(const Bed& bed, int threads, long long steps) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const double particle_steps = static_cast<double>(bed.particles.size()) * steps;
+  if (after_timing) after_timing(sim);
   return {particle_steps / s, particle_steps / cpu, sim.neighbours().builds() - builds};
+}
+
+void shuffle_order(Bed& bed, std::uint64_t seed) {
+  ParticleArrays& p = bed.particles;
+  std::vector<std::uint32_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::mt19937_64 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  ParticleArrays shuffled;
+  for (std::uint32_t i : order) shuffled.add(p.position[i], p.radius[i], kDensity, p.velocity[i]);
+  p = std::move(shuffled);
 }
 
 namespace {
