@@ -73,13 +73,12 @@ std::optional<VerificationSceneSpec> parse_verification(const json& v, const std
   return spec;
 }
 
-// The stage type of each loading; a loading without one does not compile.
+}  // namespace
+
 StageType type_of(const PackingLoading&) { return StageType::Packing; }
 StageType type_of(const TorsionShearLoading&) { return StageType::TorsionShear; }
 StageType type_of(const BoilingLoading&) { return StageType::Boiling; }
 StageType type_of(const HoldLoading&) { return StageType::Hold; }
-
-}  // namespace
 
 StageType StageSpec::type() const {
   return std::visit([](const auto& l) { return type_of(l); }, loading);

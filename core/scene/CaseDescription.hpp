@@ -224,6 +224,12 @@ struct HoldLoading {};
 
 using StageLoading = std::variant<PackingLoading, TorsionShearLoading, BoilingLoading, HoldLoading>;
 
+// The stage type of each loading; a loading without one does not compile.
+StageType type_of(const PackingLoading&);
+StageType type_of(const TorsionShearLoading&);
+StageType type_of(const BoilingLoading&);
+StageType type_of(const HoldLoading&);
+
 struct StageSpec {
   std::string name;
   StageLoading loading;

@@ -1,6 +1,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <iterator>
+#include <stdexcept>
+#include <variant>
 
 #include "core/scene/CaseParsing.hpp"
 
@@ -338,6 +341,52 @@ double known_time(const StageSpec& stage) {
   return stage.end.time > 0 ? stage.end.time : std::numeric_limits<double>::infinity();
 }
 
+void read_end(ObjectReader& r, const StageContext& ctx, StageSpec& stage) {
+  if (const json* e = r.take("end", Need::Required, "the end condition (an object with time)"))
+    stage.end = parse_end(*e, r.path_of("end"), ctx);
+}
+
+// The loading of each stage type, and its end (which torsion_shear derives from its cycles). A
+// loading of StageLoading without an overload here does not compile.
+void read_loading(PackingLoading& loading, ObjectReader& r, const StageContext& ctx, StageSpec& stage) {
+  read_end(r, ctx, stage);
+  loading = parse_packing(r);
+}
+void read_loading(TorsionShearLoading& loading, ObjectReader& r, const StageContext& ctx, StageSpec& stage) {
+  loading = parse_torsion(r, ctx);
+  if (loading.control.frequency > 0)
+    stage.end.time = loading.consolidation_time + loading.control.cycles / loading.control.frequency;
+}
+void read_loading(BoilingLoading& loading, ObjectReader& r, const StageContext& ctx, StageSpec& stage) {
+  read_end(r, ctx, stage);
+  loading = parse_boiling(r, ctx, known_time(stage));
+}
+void read_loading(HoldLoading&, ObjectReader& r, const StageContext& ctx, StageSpec& stage) {
+  read_end(r, ctx, stage);
+}
+
+// Every stage type has exactly one loading: a name in kStageTypes without a loading, or a
+// loading without a name, does not compile.
+static_assert(std::variant_size_v<StageLoading> == std::size(kStageTypes),
+              "each entry of kStageTypes needs its own alternative in StageLoading");
+
+// The loading whose type_of is `type`, read from the stage object. Walks StageLoading's
+// alternatives, so no stage type can fall through to another's loading; a type no alternative
+// claims is an explicit error, not a hold.
+template <std::size_t I = 0>
+StageLoading read_loading_of_type(StageType type, ObjectReader& r, const StageContext& ctx, StageSpec& stage) {
+  if constexpr (I == std::variant_size_v<StageLoading>) {
+    throw std::logic_error("stage type \"" + std::string(stage_type_name(type)) +
+                           "\" has no loading in StageLoading (core/scene/CaseDescription.hpp)");
+  } else {
+    using Loading = std::variant_alternative_t<I, StageLoading>;
+    if (type_of(Loading{}) != type) return read_loading_of_type<I + 1>(type, r, ctx, stage);
+    Loading loading;
+    read_loading(loading, r, ctx, stage);
+    return loading;
+  }
+}
+
 std::optional<StageSpec> parse_stage(const json& v, const std::string& path, std::size_t index,
                                      const SceneSpec& scene, const SceneFacts& facts,
                                      bool starts_from_result, CaseErrors& errors) {
@@ -371,21 +420,7 @@ std::optional<StageSpec> parse_stage(const json& v, const std::string& path, std
                         " needs a packed specimen: put a packing stage before it or give "
                         "/start_from");
 
-  if (*type == StageType::TorsionShear) {
-    TorsionShearLoading t = parse_torsion(r, ctx);
-    if (t.control.frequency > 0)
-      stage.end.time = t.consolidation_time + t.control.cycles / t.control.frequency;
-    stage.loading = t;
-  } else {
-    if (const json* e = r.take("end", Need::Required, "the end condition (an object with time)"))
-      stage.end = parse_end(*e, r.path_of("end"), ctx);
-    if (*type == StageType::Packing)
-      stage.loading = parse_packing(r);
-    else if (*type == StageType::Boiling)
-      stage.loading = parse_boiling(r, ctx, known_time(stage));
-    else
-      stage.loading = HoldLoading{};
-  }
+  stage.loading = read_loading_of_type(*type, r, ctx, stage);
   if (const json* w = r.take("water")) stage.water = parse_stage_water(*w, r.path_of("water"), ctx);
   if (*type == StageType::TorsionShear && stage.water.coupling_interval.value_or(1) != 1)
     r.error("water", "coupling_interval: a torsion_shear stage updates the water every step (its cap and "
