@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -68,6 +69,30 @@ void refuse_explicit_water(const StageSpec& stage, const WaterSpec& w, Simulatio
   }
 }
 
+void refuse_undrained_packing(const StageSpec& stage, const WaterSpec& w, const Simulation& sim) {
+  const double g = sim.gravity().norm();
+  const ParticleArrays& p = sim.particles();
+  if (!(g > 0) || p.size() == 0) return;  // nothing falls
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].z() + p.radius[i]);
+  const double height = top - sim.domain().lo.z();
+  if (!(height > 0)) return;
+  const double consolidation = height * height * kDensestPorosity * w.unit_weight / (w.permeability * w.bulk_modulus);
+  const double fall = std::sqrt(2 * height / g);
+  const double ratio = consolidation / fall;
+  if (ratio <= kMaxUndrainedPackingRatio) return;
+  std::ostringstream msg;
+  msg << "refused before the run: packing stage '" << stage.name << "': its water cannot drain while the grains settle: "
+      << "the bed's consolidation time H^2 n gamma_w / (k Ew) = " << consolidation << " s (H = " << height
+      << " m, n = " << kDensestPorosity << ", k = " << w.permeability << " m/s, Ew = " << w.bulk_modulus
+      << " Pa) is " << ratio << " of the grains' fall time sqrt(2 H / g) = " << fall << " s, beyond the limit "
+      << kMaxUndrainedPackingRatio << "; the grains would stay suspended, undamped, in locked water. Pack in "
+      << "drained water (the stage's water: permeability above "
+      << w.permeability * ratio / kMaxUndrainedPackingRatio << " m/s or bulk_modulus below "
+      << w.bulk_modulus * kMaxUndrainedPackingRatio / ratio << " Pa, as the paper's packing water)";
+  throw std::invalid_argument(msg.str());
+}
+
 }  // namespace
 
 void refuse_beyond_limits(const CaseDescription& c, RunnableScene& scene) {
@@ -91,6 +116,7 @@ void refuse_beyond_limits(const CaseDescription& c, RunnableScene& scene) {
       throw std::invalid_argument(msg.str());
     }
     if (const auto* t = std::get_if<TorsionShearLoading>(&stage.loading)) refuse_stress(stage, *t, sim);
+    if (w && std::holds_alternative<PackingLoading>(stage.loading)) refuse_undrained_packing(stage, *w, sim);
     if (w && w->update == WaterUpdate::Explicit)
       refuse_explicit_water(stage, *w, sim, c.scene.domain.box, c.scene.domain.cells->cell_size);
   }

@@ -23,9 +23,17 @@ inline constexpr double kMaxPlateOverlapRatio = 1.0;
 // Lowest porosity a bed reaches by packing (random close packing of polydisperse spheres,
 // ~0.36 for equal ones): the explicit water's limit shrinks with the pore volume.
 inline constexpr double kDensestPorosity = 0.3;
+// A bed forms only as fast as water leaves its pores. Refused: a packing stage whose bed's
+// consolidation time H^2 n gamma_w / (k Ew) (n = kDensestPorosity, H the height of the grains'
+// column) exceeds this fraction of their fall time over it, sqrt(2 H / g). In such water the
+// grains stay suspended and touch nothing, so no contact damps their undrained oscillation with
+// the water. Measured on the 288-element bed in Ew 2.2e8 Pa (docs/stability.md): k 1e-7 m/s,
+// ratio 2.4, blew up at 0.045 s; k 1e-6, 0.24, settled 1.4 mm in 0.3 s and threw a grain out of
+// the water; k 1e-4, 0.0024, ran stably. Every shipped packing is below 0.002.
+inline constexpr double kMaxUndrainedPackingRatio = 0.01;
 
 // Checks, stage by stage: the step count (duration / dt), the stresses against the contact
-// stiffness, and that the explicit water update keeps within its sub-step limit at the DEM step
+// stiffness, that a packing stage's water drains while its grains fall, and that the explicit water update keeps within its sub-step limit at the DEM step
 // with the bed compacted to kDensestPorosity and the top face drained. Leaves the scene's water
 // parameters as the case starts them.
 void refuse_beyond_limits(const CaseDescription& c, RunnableScene& scene);

@@ -90,6 +90,17 @@ StabilityCell packing_cell(const std::string& name, double duration, const std::
   return cell;
 }
 
+// A packing cell named by the state it reaches: "packing to a formed bed" runs as long as the
+// stability specimen packs (kFormedBedTime: the 288 grains dropped from the lattice lie in a
+// bed 11 mm high, coordination number 4.6); a shorter one says how much of the packing it
+// covers, since the grains are still falling and the bed has not formed.
+constexpr double kFormedBedTime = 0.3;
+StabilityCell packing_span_cell(const std::string& what, double duration, const std::function<void(json&)>& change) {
+  if (duration < kFormedBedTime)
+    return packing_cell("packing, first " + number(duration) + " s (bed not formed), " + what, duration, change);
+  return packing_cell("packing to a formed bed (" + number(kFormedBedTime) + " s), " + what, kFormedBedTime, change);
+}
+
 void set_water(json& c, double Ew, double k, const char* update) {
   c["scene"]["water"]["bulk_modulus"] = Ew;
   c["scene"]["water"]["permeability"] = k;
@@ -109,15 +120,17 @@ double stable_overlap_limit() { return kMaxOverlapRatio; }
 
 std::vector<StabilityCell> stability_cells(bool full) {
   std::vector<StabilityCell> cells;
-  const double t_pack = full ? 0.03 : 0.02;
-  // The stiffest grains and the widest radius range step 10-40x finer than the base: their cells
-  // are shorter, so the matrix stays within minutes.
+  // The full matrix packs the base's stiffnesses to a formed bed; the small
+  // one, and the stiffest grains and widest radius range, which step 10-40x finer, cover only the
+  // packing's start, which their names say.
+  const double t_pack = full ? kFormedBedTime : 0.02;
+  const double t_start = full ? 0.03 : 0.02;
   const double t_stiff = full ? 0.01 : 0.001;
   const double t_hold = full ? 0.02 : 0.005;
   const std::vector<double> moduli = full ? std::vector<double>{1e6, 1e7, 5e7, 1e9, 1e10, 7e10} : std::vector<double>{1e6, 7e10};
   for (double E : moduli) {
-    cells.push_back(packing_cell("packing, E " + number(E) + " Pa", E > 1e10 ? t_stiff : t_pack,
-                                 [&](json& c) { c["scene"]["material"]["young_modulus"] = E; }));
+    cells.push_back(packing_span_cell("E " + number(E) + " Pa", E > 1e10 ? t_stiff : E > 5e7 ? t_start : t_pack,
+                                      [&](json& c) { c["scene"]["material"]["young_modulus"] = E; }));
     // Packing cells barely touch within their short time; the packed bed, held with the cell's
     // stiffness, is all contacts.
     const std::string name = "packed bed held, E " + number(E) + " Pa";
@@ -137,18 +150,27 @@ std::vector<StabilityCell> stability_cells(bool full) {
         set_water(cell.case_json, Ew, k, update);
         cells.push_back(std::move(cell));
       }
+  // Packing in water that cannot drain while the grains fall is refused (RunLimits.hpp,
+  // kMaxUndrainedPackingRatio): the scene's water, k 1e-7 m/s, in which the bed blew up. The
+  // full matrix packs the same water at k 1e-4 m/s, which passes the limit and runs stably, its
+  // grains sinking slowly through water that drains only through them.
+  cells.push_back(packing_cell("packing in the scene's water (Ew 2.2e8 Pa, k 1e-7 m/s), not the packing water",
+                               kFormedBedTime, [](json& c) { c["stages"][0].erase("water"); }));
   if (full)
-    cells.push_back(packing_cell("packing in the scene's water (Ew 2.2e8 Pa, k 1e-7 m/s), not the packing water", t_pack,
-                                 [](json& c) { c["stages"][0].erase("water"); }));
+    cells.push_back(packing_cell("packing 0.3 s in sealed water of Ew 2.2e8 Pa, k 1e-4 m/s (grains settle slowly, no bed forms)",
+                                 kFormedBedTime, [](json& c) {
+      c["stages"][0].erase("water");
+      c["scene"]["water"]["permeability"] = 1e-4;
+    }));
   const std::vector<double> ratios = full ? std::vector<double>{1, 2, 5, 10} : std::vector<double>{10};
   for (double ratio : ratios)
-    cells.push_back(packing_cell("radius ratio " + number(ratio), ratio > 5 ? t_stiff : t_pack,
-                                 [&](json& c) { set_radius_ratio(c, ratio); }));
+    cells.push_back(packing_span_cell("radius ratio " + number(ratio), ratio > 5 ? t_stiff : ratio > 1 ? t_start : t_pack,
+                                      [&](json& c) { set_radius_ratio(c, ratio); }));
   cells.push_back(packing_cell("radius ratio 10, E 7e10 Pa, 0.3 s packing", 0.3, [](json& c) {
     set_radius_ratio(c, 10);
     c["scene"]["material"]["young_modulus"] = 7e10;
   }));
-  cells.push_back(packing_cell("E 7e10 Pa, Ew 2.2e9 Pa, k 1 m/s, implicit", t_stiff, [](json& c) {
+  cells.push_back(packing_span_cell("E 7e10 Pa, Ew 2.2e9 Pa, k 1 m/s, implicit", t_stiff, [](json& c) {
     c["scene"]["material"]["young_modulus"] = 7e10;
     set_water(c, 2.2e9, 1.0, "implicit");
   }));
@@ -212,6 +234,9 @@ StabilityOutcome run_stability_cell(const StabilityCell& cell, const std::filesy
       std::ostringstream msg;
       msg << summary.steps << " steps of " << std::get<double>(d.at("dt_s")) << " s; largest overlap "
           << out.max_overlap_ratio << " r; energy residual " << out.energy_residual;
+      // A packing cell shows how far the bed formed (no figure while no grain bears load).
+      if (const auto z = d.find("pack/coordination_number"); z != d.end())
+        msg << "; coordination number " << std::get<double>(z->second);
       out.message = msg.str();
     }
   } catch (const std::invalid_argument& e) {
@@ -243,7 +268,8 @@ std::string stability_markdown(const std::vector<StabilityOutcome>& outcomes, bo
          "tests/scene/data/packing_small.json, E 5e7 Pa, Ew 2.2e8 Pa, k 1e-7 m/s, implicit water, packed in the paper's "
          "packing water Ew 2e6 Pa, k 0.1 m/s; held and torsion cells start from that bed packed; torsion cells "
          "shear that bed packed, undrained, one strain cycle of amplitude 0.01 at 50 Hz after 0.01 s consolidation; for "
-         "E above 1e10 Pa, 500 Hz after 0.002 s, and packing cells run shorter, to keep the matrix within minutes). "
+         "E above 1e10 Pa, 500 Hz after 0.002 s; a packing cell runs to a formed bed (its coordination number listed) or, named "
+         "\"first ... s\", only the start of the packing, to keep the matrix within minutes). "
          "Stable: the "
          "run ended with no blow-up (HealthCheck every 100 steps: finite state, no grain thrown out, overlap below "
       << stable_overlap_limit() << " r, energy growth below " << kEnergyGrowthMargin

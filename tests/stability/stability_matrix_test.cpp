@@ -32,6 +32,7 @@ const fs::path& specimen() {
 const char* expected_refusal(const std::string& cell) {
   if (cell.find("explicit") != std::string::npos && cell.find("Ew 2.2e+09") != std::string::npos) return "sub-steps";
   if (cell.find("0.3 s packing") != std::string::npos) return "steps, more than";
+  if (cell.find("the scene's water") != std::string::npos) return "cannot drain while the grains settle";
   if (cell.find("time step 1e-4") != std::string::npos) return "exceeds the stable limit";
   const bool torsion = cell.find("torsion, Pc") != std::string::npos;
   if (torsion && (cell.find("Pc 1e+06") != std::string::npos || cell.find("E 1e+06") != std::string::npos))
