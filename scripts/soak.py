@@ -9,7 +9,14 @@ Load: a submitter (a cheap case, tests/service/data/packing_tiny.json, with an I
 retried through restarts), pollers of job status and health, a canceller (every 10th job),
 a fetcher of results, 8 slowloris clients trickling headers and 100 idle sockets. Every loop is
 bounded by the duration; the daemon binds to 127.0.0.1 only. Exit status 1 when a job is lost,
-duplicated or stuck."""
+duplicated or stuck.
+
+Stuck against slow: during the drain every job's (state, attempts, progress, simulated_time) is
+compared between polls. A running job whose record has not changed for --stall seconds is stuck
+(the daemon writes progress every 250 ms); a queued job is stuck only when no job at all changed
+over the last --stall seconds (the workers are idle or hung). Unfinished jobs that are still
+advancing, or queued behind ones that are, when the bounded drain ends are reported as slow,
+which is not a failure."""
 import argparse
 import http.client
 import json
@@ -80,6 +87,9 @@ def main():
     parser.add_argument("--liqdemd", default=os.path.join(ROOT, "build/server/liqdemd"))
     parser.add_argument("--case", default=os.path.join(ROOT, "tests/service/data/packing_tiny.json"))
     parser.add_argument("--submit-every", type=float, default=1.0)
+    parser.add_argument("--drain", type=float, default=600, help="longest wait for the queue to empty (s)")
+    parser.add_argument("--stall", type=float, default=60,
+                        help="a running job unchanged this long is stuck (s)")
     args = parser.parse_args()
 
     case_text = json.dumps(json.load(open(args.case)))
@@ -203,30 +213,51 @@ def main():
     for thread in threads:
         thread.join(timeout=60)
 
-    # Drain: every job must finish (bounded), then the daemon stops cleanly.
-    drain_end = time.monotonic() + 600
+    # Drain: every job must finish (bounded), then the daemon stops cleanly. Each poll records
+    # when a job's record last changed, which tells a slow job from a stuck one.
+    finished = ("succeeded", "failed", "cancelled")
+    drain_end = time.monotonic() + args.drain
     jobs = []
+    seen = {}  # job id -> (record signature, when it last changed)
+    last_change = time.monotonic()
     while time.monotonic() < drain_end:
         status, body = request(port, "GET", "/v1/jobs?limit=1000")
         page = json.loads(body)
         jobs = page["jobs"]
         total = page["total"]
-        if all(j["state"] in ("succeeded", "failed", "cancelled") for j in jobs) and total == len(jobs):
+        now = time.monotonic()
+        for j in jobs:
+            signature = (j["state"], j["attempts"], j["progress"], j["simulated_time"])
+            if j["id"] not in seen or seen[j["id"]][0] != signature:
+                seen[j["id"]] = (signature, now)
+                last_change = now
+        if all(j["state"] in finished for j in jobs) and total == len(jobs):
             break
         time.sleep(2)
+    drain_seconds = args.drain - (drain_end - time.monotonic())
     exit_code = daemon.stop()
 
     ids = set(submitted.values())
     listed = [j["id"] for j in jobs]
     lost = sorted(ids - set(listed))
     duplicated = len(listed) - len(set(listed)) + len(set(listed) - ids)
-    stuck = [j["id"] for j in jobs if j["state"] not in ("succeeded", "failed", "cancelled")]
+    now = time.monotonic()
+    unchanged = {j["id"]: now - seen[j["id"]][1] for j in jobs}
+    queue_moving = now - last_change < args.stall
+    unfinished = [j for j in jobs if j["state"] not in finished]
+    stuck = [j["id"] for j in unfinished
+             if (j["state"] == "running" and unchanged[j["id"]] >= args.stall)
+             or (j["state"] != "running" and not queue_moving)]
+    slow = [j["id"] for j in unfinished if j["id"] not in stuck]
     states = {}
     for j in jobs:
         states[j["state"]] = states.get(j["state"], 0) + 1
     report = {
         "duration_s": args.duration, "sigkills": kills, "submitted": len(ids), "states": states,
-        "lost": len(lost), "duplicated": duplicated, "stuck": len(stuck),
+        "lost": len(lost), "duplicated": duplicated, "stuck": len(stuck), "stuck_ids": stuck,
+        "slow": len(slow), "drain_s": round(drain_seconds, 1),
+        "longest_unchanged_running_s": round(max([unchanged[j["id"]] for j in unfinished
+                                                   if j["state"] == "running"], default=0), 1),
         "failed_errors": sorted({j["error"] for j in jobs if j["state"] == "failed"}),
         "health_p99_ms": round(1000 * percentile(latencies["health"], 99), 1),
         "get_p99_ms": round(1000 * percentile(latencies["get"], 99), 1),
