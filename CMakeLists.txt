@@ -55,6 +55,6 @@ else()
   # shared with its other runs) first, and skips only if clang-14 is absent. The HDF5 reader's
   # target is left out until libhdf5's own out-of-memory on a damaged file is bounded
   # (docs/fuzzing.md).
-  add_test(NAME fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --time 5 --seed 1 --only case,http)
+  add_test(NAME fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --time 5 --seed 1 --only case,sweep,http)
   set_tests_properties(fuzz_short PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77 TIMEOUT 1800)
 endif()

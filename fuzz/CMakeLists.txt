@@ -9,6 +9,9 @@ endfunction()
 liqdem_fuzz_target(liqdem_fuzz_case case_fuzz.cpp)
 target_link_libraries(liqdem_fuzz_case PRIVATE liqdem_core)
 
+liqdem_fuzz_target(liqdem_fuzz_sweep sweep_fuzz.cpp)
+target_link_libraries(liqdem_fuzz_sweep PRIVATE liqdem_core)
+
 liqdem_fuzz_target(liqdem_fuzz_http http_fuzz.cpp)
 target_link_libraries(liqdem_fuzz_http PRIVATE liqdem_service)
 

@@ -31,7 +31,7 @@ if ! command -v clang++-14 >/dev/null || ! command -v clang-14 >/dev/null; then
   echo "fuzz: SKIPPED: clang-14/clang++-14 not installed (scripts/install-deps.sh installs them)"
   exit 77
 fi
-targets=(case http result)
+targets=(case sweep http result)
 [[ -n $only ]] && IFS=, read -ra targets <<<"$only"  # e.g. --only case,http
 
 launcher=()
@@ -44,15 +44,40 @@ cmake -S . -B "$build" -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DLIQDEM_FUZZ=ON "${launcher[@]}" \
   >"$build/configure.log" \
   || { cat "$build/configure.log"; exit 1; }
-nice -n 10 cmake --build "$build" -j2 --target liqdem_fuzz_case liqdem_fuzz_http \
-  liqdem_fuzz_result liqdem_fuzz_result_seed >"$build/build.log" 2>&1 \
+# Only the targets asked for (the HTTP one alone needs the whole service built).
+binaries=()
+for target in "${targets[@]}"; do
+  binaries+=("liqdem_fuzz_$target")
+  [[ $target == result ]] && binaries+=(liqdem_fuzz_result_seed)
+done
+nice -n 10 cmake --build "$build" -j2 --target "${binaries[@]}" >"$build/build.log" 2>&1 \
   || { grep -m5 -A5 "error" "$build/build.log" || tail -50 "$build/build.log"; exit 1; }
 
 # Seeds, rewritten each run from the sources.
 seeds=$build/seeds
 rm -rf "$seeds"
-mkdir -p "$seeds/case" "$seeds/http" "$seeds/result"
+mkdir -p "$seeds/case" "$seeds/sweep" "$seeds/http" "$seeds/result"
 cp examples/*.json tests/*/data/*.json "$seeds/case/"
+# Sweeps: the shipped one, and the shapes tests/sweep/sweep_document_test.cpp builds on
+# tests/scene/data/torsion_stress_small.json (product, zip, a top-level start_from, a base by name).
+cp examples/resistance_curve.json "$seeds/sweep/"
+python3 - "$seeds/sweep" <<'PY'
+import json, sys
+base = json.load(open("tests/scene/data/torsion_stress_small.json"))
+csr = {"name": "csr", "pointer": "/stages/1/control/cyclic_stress_ratio", "values": [0.15, 0.2, 0.3]}
+seed = {"pointer": "/scene/particles/seed", "values": [1, 2]}
+packed = dict(base, stages=base["stages"][1:], scene=dict(base["scene"], particles={"density": 2650}))
+shapes = {
+    "product": {"name": "curve", "base": base, "axes": [csr, seed]},
+    "zip": {"base": base, "combine": "zip", "axes": [csr, dict(seed, values=[1, 2, 3])]},
+    "friction": {"base": base, "axes": [csr, {"pointer": "/stages/0/friction", "values": [0.3, 0.6]}]},
+    "start-from": {"base": packed, "start_from": {"job": "7"},
+                   "axes": [{"pointer": "/stages/0/control/cyclic_stress_ratio", "values": [0.2, 0.3]}]},
+    "base-by-name": {"base": "torsion_stress_small.json", "axes": [csr]},
+}
+for name, sweep in shapes.items():
+    json.dump(sweep, open(f"{sys.argv[1]}/{name}.json", "w"))
+PY
 http_seed() {  # name method path [body]
   local body=${4-}
   if [[ -n $body ]]; then
@@ -73,7 +98,7 @@ http_seed series GET '/v1/jobs/1/series?name=pack/bed_height'
 http_seed cancel POST /v1/jobs/1/cancel
 http_seed health GET /v1/health
 http_seed openapi GET /v1/openapi.json
-"$build/fuzz/liqdem_fuzz_result_seed" "$seeds/result/seed.h5"
+[[ -x $build/fuzz/liqdem_fuzz_result_seed ]] && "$build/fuzz/liqdem_fuzz_result_seed" "$seeds/result/seed.h5"
 
 # Leaks inside libhdf5 on damaged files are the library's (fuzz/lsan.supp says which).
 export LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0

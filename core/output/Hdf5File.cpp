@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <fstream>
 #include <functional>
 #include <numeric>
 #include <sstream>
@@ -404,12 +405,38 @@ std::string Hdf5File::read_string(const std::string& path) const {
                  H5Dclose);
   Handle type(check(H5Dget_type(dataset.get()), "cannot read the type", path), H5Tclose);
   Handle space(check(H5Dget_space(dataset.get()), "cannot read the shape", path), H5Sclose);
+  if (H5Tis_variable_str(type.get()) > 0) refuse_damaged_string_length(dataset.get(), path);
   return read_scalar_string(
       type.get(), space.get(),
       [&](hid_t memory, void* buffer) {
         return H5Dread(dataset.get(), memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
       },
       [&](const std::string& reason) { fail("cannot read string", path, reason); });
+}
+
+// libhdf5 1.10 allocates a variable-length element's stored length (in H5T__conv_vlen, within
+// H5Dread) before it reads the element from the global heap, so a damaged length field makes it
+// ask for up to 4 GiB. liqdem writes a string dataset as a contiguous scalar, whose raw element
+// starts with that length (uint32, little-endian); it is read here and a length beyond the
+// file's size refused before H5Dread sees it.
+void Hdf5File::refuse_damaged_string_length(std::int64_t dataset, const std::string& path) const {
+  Handle create(check(H5Dget_create_plist(dataset), "cannot read the layout", path), H5Pclose);
+  if (H5Pget_layout(create.get()) != H5D_CONTIGUOUS)
+    fail("cannot read string", path, "a variable-length string not stored contiguously, as liqdem never writes one");
+  const haddr_t offset = H5Dget_offset(dataset);
+  std::error_code error;
+  const auto file_size = std::filesystem::file_size(path_, error);
+  std::ifstream in(path_, std::ios::binary);
+  unsigned char length_bytes[4] = {};
+  if (offset == HADDR_UNDEF || error || !in.seekg(static_cast<std::streamoff>(offset)) ||
+      !in.read(reinterpret_cast<char*>(length_bytes), sizeof length_bytes))
+    fail("cannot read string", path, "its stored element lies outside the file (a damaged file?)");
+  const std::uint64_t length = length_bytes[0] | length_bytes[1] << 8 | length_bytes[2] << 16 |
+                               std::uint64_t{length_bytes[3]} << 24;
+  if (length > file_size)
+    fail("cannot read string", path,
+         "its stored length of " + std::to_string(length) + " bytes exceeds the file's " +
+             std::to_string(file_size) + " (a damaged file?)");
 }
 
 template <Hdf5Element T>

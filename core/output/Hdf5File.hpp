@@ -96,6 +96,8 @@ class Hdf5File {
   [[noreturn]] void fail(const std::string& action, const std::string& object,
                          const std::string& reason = {}) const;
   std::int64_t check(std::int64_t id, const std::string& action, const std::string& object) const;
+  // Refuses a variable-length string dataset whose stored length exceeds the file (Hdf5File.cpp).
+  void refuse_damaged_string_length(std::int64_t dataset, const std::string& path) const;
 
   std::filesystem::path path_;
   std::int64_t file_ = -1;  // hid_t

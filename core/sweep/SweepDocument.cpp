@@ -380,12 +380,15 @@ std::size_t pick_of(const SweepAxis& axis, const json& value) {
 std::size_t preparation_stage_count(const json& case_json) {
   const auto stages = case_json.find("stages");
   if (stages == case_json.end() || !stages->is_array()) return 0;
+  // A type that is no string is "" here (value() would throw); the validation reports it.
+  const auto type_at = [&](std::size_t i) {
+    const json& stage = (*stages)[i];
+    const auto type = stage.is_object() ? stage.find("type") : stage.end();
+    return type != stage.end() && type->is_string() ? type->get<std::string>() : std::string();
+  };
   std::size_t count = 0;
-  while (count < stages->size() && (*stages)[count].is_object() &&
-         ((*stages)[count].value("type", "") == "packing" || (*stages)[count].value("type", "") == "hold")) {
-    ++count;
-  }
-  if (count == 0 || (*stages)[0].value("type", "") != "packing" || count == stages->size()) return 0;
+  while (count < stages->size() && (type_at(count) == "packing" || type_at(count) == "hold")) ++count;
+  if (count == 0 || type_at(0) != "packing" || count == stages->size()) return 0;
   return count;
 }
 
@@ -407,6 +410,12 @@ void share_preparations(SweepPlan& plan) {
   for (const auto& child : plan.children) {
     const auto count = preparation_stage_count(child.case_json);
     if (count == 0) return;
+    // Sharing strips the particles' generation keys; a child without a particles object is not
+    // shared, and its validation names what is wrong (found by the sweep fuzzer).
+    const auto scene = child.case_json.find("scene");
+    if (scene == child.case_json.end() || !scene->is_object() || !scene->contains("particles") ||
+        !(*scene)["particles"].is_object())
+      return;
     json preparation = child.case_json;
     auto& stages = preparation["stages"];
     stages.erase(stages.begin() + static_cast<std::ptrdiff_t>(count), stages.end());

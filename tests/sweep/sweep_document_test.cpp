@@ -239,5 +239,22 @@ INSTANTIATE_TEST_SUITE_P(
                   }, "/axes", "more than 10000 children"}),
     [](const ::testing::TestParamInfo<Malformed>& info) { return "case" + std::to_string(info.index); });
 
+// Found by the sweep fuzzer (fuzz/regressions/sweep/scene-without-particles): sharing the
+// packing stripped keys from a particles object the base did not have, and threw a JSON
+// type_error out of plan_sweep. Such a base, and a stage type that is no string, are errors.
+TEST(SweepExpansion, ABaseWithoutParticlesOrWithANonStringStageTypeIsAnErrorNotAThrow) {
+  auto no_particles = csr_by_seed();
+  no_particles["base"]["scene"].erase("particles");
+  std::vector<CaseError> errors;
+  EXPECT_NO_THROW(errors = validate_sweep(no_particles, options()));
+  EXPECT_FALSE(errors.empty());
+  EXPECT_THROW(plan_sweep(no_particles, options()), SweepInvalid);
+
+  auto numeric_type = csr_by_seed();
+  numeric_type["base"]["stages"][0]["type"] = 5;
+  EXPECT_NO_THROW(errors = validate_sweep(numeric_type, options()));
+  EXPECT_FALSE(errors.empty());
+}
+
 }  // namespace
 }  // namespace liqdem
