@@ -153,6 +153,38 @@ TEST(Hdf5File, RefusesADatasetLargerThanItsLimitBeforeAllocatingIt) {
       << message;
 }
 
+// libhdf5 sizes a variable-length string's conversion buffer from the element's stored length
+// before reading it (fuzz/regressions/result/hdf5-shape-claims-gigabytes asked for 2 GB): a
+// stored length beyond the file is refused before H5Dread.
+TEST(Hdf5File, RefusesAStringWhoseStoredLengthExceedsTheFile) {
+  ScratchDir dir;
+  const auto file = dir / "string.h5";
+  {
+    Hdf5File out(file, Hdf5File::Access::Create);
+    out.write_string("/case", "{\"name\": \"x\"}");
+  }
+  EXPECT_EQ(Hdf5File(file, Hdf5File::Access::ReadOnly).read_string("/case"), "{\"name\": \"x\"}");
+  haddr_t offset = HADDR_UNDEF;
+  {
+    const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t dataset = H5Dopen2(h5, "/case", H5P_DEFAULT);
+    offset = H5Dget_offset(dataset);
+    H5Dclose(dataset);
+    H5Fclose(h5);
+  }
+  ASSERT_NE(offset, HADDR_UNDEF);
+  {
+    std::fstream damage(file, std::ios::in | std::ios::out | std::ios::binary);
+    damage.seekp(static_cast<std::streamoff>(offset));
+    const unsigned char length[4] = {0x08, 0x00, 0x00, 0x7b};  // about 2 GB
+    damage.write(reinterpret_cast<const char*>(length), sizeof length);
+  }
+  const Hdf5File reader(file, Hdf5File::Access::ReadOnly);
+  const auto message = error_of([&] { reader.read_string("/case"); });
+  EXPECT_NE(message.find("/case"), std::string::npos) << message;
+  EXPECT_NE(message.find("exceeds the file's"), std::string::npos) << message;
+}
+
 TEST(Hdf5File, ErrorsNameTheFileAndTheObjectAndPrintNothing) {
   ScratchDir dir;
   const auto file = dir / "errors.h5";
