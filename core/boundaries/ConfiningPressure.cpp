@@ -76,6 +76,13 @@ void ConfiningPressure::select_outermost(ParticleArrays& p, const Domain& d) {
   }
 }
 
+double side_loaded_area(const ParticleArrays& p) {
+  double area = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (side_inward_y(p.type[i]) != 0.0) area += std::numbers::pi * p.radius[i] * p.radius[i];
+  return area;
+}
+
 void ConfiningPressure::add_forces(StepContext& ctx) {
   ParticleArrays& p = ctx.particles;
   select_outermost(p, ctx.domain);

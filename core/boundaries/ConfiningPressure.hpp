@@ -18,6 +18,9 @@ namespace liqdem {
 // that sinks into the specimen stops being pushed, so no grain is squeezed out or driven through.
 // Only grains within one largest radius of the side's envelope (the median outer extent over
 // the columns) count: in a column the specimen does not fill, the outermost grain is inside it.
+// Eq. (3)'s loaded area: sum of pi r^2 over the side elements (types 3 and 4) [m^2].
+double side_loaded_area(const ParticleArrays& particles);
+
 class ConfiningPressure : public StepModel {
  public:
   // column: edge of the (x, z) columns [m].

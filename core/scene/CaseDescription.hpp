@@ -190,7 +190,7 @@ enum class Drainage { Undrained, ConstantVolume };
 
 // What holds the specimen's y sides in torsion shear.
 enum class Sides {
-  Membrane,  // the paper's: Fc = (Pc - u) pi r^2 on types 3 and 4, the y walls only as stops
+  Membrane,  // the paper's: Pc on the side elements; in water a membrane surface carrying Pc - u; the y walls only as stops
   Walls,     // the rigid y walls: the cells then see every volume change (x periodic, base, cap)
 };
 
@@ -208,6 +208,8 @@ struct TorsionShearLoading {
   double consolidation_time = 0.0;  // s under the stresses before the cycles start, at most
   // 1/s: the cycles start earlier, once the loads are up and the plate settles slower than this.
   std::optional<double> consolidation_strain_rate;
+  // The cycles start only once the plate's vertical strain over the last loading period is below this.
+  std::optional<double> consolidation_creep_strain;
   CyclicControl control;
   Drainage drainage = Drainage::Undrained;
   Sides sides = Sides::Membrane;    // constant volume: always walls

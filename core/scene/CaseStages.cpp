@@ -174,6 +174,7 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
   t.consolidation_time =
       r.number("consolidation_time", non_negative("s"), Need::Optional, "").value_or(t.consolidation_time);
   t.consolidation_strain_rate = r.number("consolidation_strain_rate", positive("1/s"), Need::Optional, "");
+  t.consolidation_creep_strain = r.number("consolidation_creep_strain", positive(), Need::Optional, "");
   if (const json* c = r.take("control", Need::Required, "the cyclic loading (an object)"))
     t.control = parse_control(*c, r.path_of("control"), ctx.errors);
   const auto drainage = r.enumeration<Drainage>("drainage", kDrainages, Need::Required,
@@ -200,6 +201,9 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
                                            "the sides, held by them or by Pc)");
     }
   }
+  if (t.consolidation_creep_strain && !(t.consolidation_time > 0))
+    r.error("consolidation_creep_strain",
+            "the creep criterion needs a consolidation_time > 0 s, the longest the consolidation may take");
   if (t.consolidation_strain_rate && !(t.consolidation_time > 0))
     r.error("consolidation_strain_rate",
             "the settling criterion needs a consolidation_time > 0 s, the longest the consolidation may take");

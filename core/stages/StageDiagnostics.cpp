@@ -40,6 +40,8 @@ void add(StageAttributes& a, const TorsionShearResult& r) {
     a("consolidation_settlement_m", r.consolidation->settlement);
     a("consolidation_time_s", r.consolidation->time);
     a("consolidation_end_strain_rate_per_s", r.consolidation->end_strain_rate);
+    if (r.consolidation->end_creep_strain) a("consolidation_end_creep_strain", *r.consolidation->end_creep_strain);
+    a("effective_vertical_stress_at_cycle_start_pa", r.consolidation->vertical_stress);
   }
   if (r.side_envelope_inward_travel) a("side_envelope_inward_travel_m", *r.side_envelope_inward_travel);
   if (r.membrane_inward_travel) a("membrane_inward_travel_m", *r.membrane_inward_travel);
@@ -50,6 +52,8 @@ void add(StageAttributes& a, const TorsionShearResult& r) {
   a("max_double_amplitude_strain", r.liquefaction.max_double_amplitude_strain);
   a("specimen_height_m", r.specimen_height);
   if (r.side_wall_load_fraction) a("side_wall_load_fraction", *r.side_wall_load_fraction);
+  if (r.loaded_area_ratio) a("loaded_area_ratio", *r.loaded_area_ratio);
+  if (r.membrane_lateral_force_ratio) a("membrane_lateral_force_ratio", *r.membrane_lateral_force_ratio);
   a.count("plate_elements", static_cast<std::int64_t>(r.plate_elements));
   a.count("base_elements", static_cast<std::int64_t>(r.base_elements));
   if (r.consolidated_specimen) a.specimen("consolidated_", *r.consolidated_specimen);

@@ -29,6 +29,8 @@ struct ConsolidationResult {
   double settlement = 0;                     // m, the plate's fall since the stage start
   double time = 0;                           // s under the loads before the cycles
   double end_strain_rate = 0;                // 1/s, the plate's settling rate at the end
+  std::optional<double> end_creep_strain = {};  // the plate's strain over the last loading period
+  double vertical_stress = 0;                // Pa, sigma'_v0 the cycles count ru from
 };
 
 struct LiquefactionResult {
@@ -45,6 +47,8 @@ struct TorsionShearResult {
   double specimen_height = 0;  // m, base to the plate level
   std::size_t plate_elements = 0, base_elements = 0;
   std::optional<double> side_wall_load_fraction;       // membrane sides: of Pc the y stops took
+  std::optional<double> loaded_area_ratio;             // membrane sides: sum(pi r^2) of types 3/4 over the side area
+  std::optional<double> membrane_lateral_force_ratio;  // membrane sides in water: its y force over (Pc - u) A
   std::optional<double> side_envelope_inward_travel;   // m, membrane sides
   std::optional<double> membrane_inward_travel;        // m, membrane sides in water
   std::optional<SpecimenState> consolidated_specimen;  // when the cycles start

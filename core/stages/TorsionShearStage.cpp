@@ -37,22 +37,28 @@ TorsionShearStage::TorsionShearStage(StageRun& run, const StageSpec& spec, const
       detector_(load.liquefaction),
       sigma0_(load.vertical_stress),
       sigma_eff_(load.vertical_stress),
-      window_(load.consolidation_time / 20) {
+      consolidation_windows_(load.consolidation_time / 20, specimen_.specimen_height, 1.0 / load.control.frequency,
+                             load.consolidation_strain_rate, load.consolidation_creep_strain) {
   Simulation& sim = run.sim;
-  // Membrane sides are loaded by the cell pressure; in water the membrane also holds the pore
-  // water in (SpecimenInMembrane), which pushes the side grains back (MembranePressure). The y
-  // walls of packing stay as stops at the packed width. With wall sides (and at constant volume)
-  // the walls are the sides: the specimen keeps its width.
+  // Membrane sides are loaded by the cell pressure. Dry, it pushes each side element (types 3/4,
+  // picked by ConfiningPressure) with eq. (3)'s Pc pi r^2. In water the membrane is a surface
+  // draped over the grains that holds the pore water in (MembraneSurface) and carries both
+  // pressures on the whole side area (MembranePressure); ConfiningPressure then only picks the
+  // side elements. The y walls of packing stay as stops at the packed width. With wall sides
+  // (and at constant volume) the walls are the sides: the specimen keeps its width.
   if (load.sides == Sides::Membrane) {
     std::vector<double> sorted(sim.particles().radius);
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double column = std::sqrt(std::numbers::pi) * sorted[sorted.size() / 2];
+    const double median_radius = sorted[sorted.size() / 2];
+    const double column = std::sqrt(std::numbers::pi) * median_radius;
     auto confining = std::make_unique<ConfiningPressure>(0.0, column);
     cell_pressure_ = confining.get();
     sim.add_model(std::move(confining));
     if (run.water) {
-      run.water->grid().enclose_in_membrane();
-      auto membrane = std::make_unique<MembranePressure>(run.water->grid(), column);
+      PoreWaterGrid& grid = run.water->grid();
+      grid.enclose_in_membrane(sim.particles(), specimen_.cap, median_radius, specimen_.largest_diameter);
+      membrane_outside_start_ = grid.membrane()->outside_total();
+      auto membrane = std::make_unique<MembranePressure>(grid);
       membrane_pressure_ = membrane.get();
       sim.add_model(std::move(membrane));
     }
@@ -128,7 +134,8 @@ void TorsionShearStage::start_cycles() {
   if (load_.drainage != Drainage::Undrained) {
     RigidGroup& g = sim.groups()[plate_group_];
     g.prescribed_velocity[2] = [](double) { return 0.0; };
-    sigma0_ = soil_vertical_stress();
+    // The plate rings on the bed's contacts: one sample of its stress is not sigma_v0.
+    sigma0_ = consolidation_windows_.mean_stress().value_or(soil_vertical_stress());
   }
   ConsolidationResult c;
   if (run_.water) {
@@ -157,6 +164,8 @@ void TorsionShearStage::start_cycles() {
   // Still settling when the cycles start means the consolidation was too short: a loose
   // specimen then collapses away from a plate held at constant volume.
   c.end_strain_rate = -sim.groups()[plate_group_].velocity.z() / specimen_.specimen_height;
+  c.end_creep_strain = consolidation_windows_.creep_strain();
+  c.vertical_stress = sigma0_;
   consolidation_ = c;
   displacement_ = 0;
 }
@@ -174,15 +183,22 @@ void TorsionShearStage::measure() {
   }
 }
 
-// A window, not the instant: the plate rings on the bed's contacts.
-bool TorsionShearStage::settled(double t) {
-  if (!load_.consolidation_strain_rate || !ramp_.complete(t)) return false;
-  if (window_start_ && t < *window_start_ + window_) return false;
-  const bool slow = window_start_ && std::abs(plate_dz_ - *window_dz_) / (window_ * specimen_.specimen_height) <
-                                         *load_.consolidation_strain_rate;
-  window_start_ = t;
-  window_dz_ = plate_dz_;
-  return slow;
+// Over the cycles: the stops' y force over Pc times the side area; eq. (3)'s loaded area
+// sum(pi r^2) of the side elements over the side area; in water, the membrane's y force against
+// (Pc - u) times the side area, u the specimen's mean excess pressure.
+void TorsionShearStage::measure_sides() {
+  const Simulation& sim = run_.sim;
+  const double side_area = 2 * sim.domain().size().x() * specimen_.specimen_height;
+  double stops = 0;
+  for (std::size_t w : side_walls_) stops += std::abs(sim.walls()[w].force_on_wall.y());
+  sides_.stops += stops / (load_.confining_pressure * side_area);
+  sides_.loaded_area += side_loaded_area(sim.particles()) / side_area;
+  if (membrane_pressure_) {
+    sides_.membrane_force += membrane_pressure_->lateral_force();
+    const double u = specimen_pore_pressure(run_.water->grid(), specimen_.cap);
+    sides_.net_pressure_force += (membrane_pressure_->cell_pressure() - u) * run_.water->grid().membrane()->side_area();
+  }
+  ++sides_.steps;
 }
 
 SeriesProbe TorsionShearStage::probe() {
@@ -208,8 +224,13 @@ bool TorsionShearStage::after_step(double) {
   plate_dz_ += g.velocity.z() * dt_;
   const double fraction = ramp_.fraction(sim.time());
   g.external_force.z() = -fraction * load_.vertical_stress * area_;
-  if (cell_pressure_) cell_pressure_->set_pressure(fraction * load_.confining_pressure);
-  if (!cycling_ && settled(sim.time())) control_->start_at(sim.time());
+  if (membrane_pressure_)
+    membrane_pressure_->set_cell_pressure(fraction * load_.confining_pressure);
+  else if (cell_pressure_)
+    cell_pressure_->set_pressure(fraction * load_.confining_pressure);
+  if (!cycling_ && ramp_.complete(sim.time()) &&
+      consolidation_windows_.observe(sim.time(), plate_dz_, soil_vertical_stress()))
+    control_->start_at(sim.time());
   if (!cycling_ && sim.time() >= control_->start()) start_cycles();
   if (!control_->strain_controlled() && cycling_)
     sim.groups()[plate_group_].external_force.x() = control_->plate_force(sim.time(), area_);
@@ -217,12 +238,7 @@ bool TorsionShearStage::after_step(double) {
   if (cell_pressure_ && !envelope_start_)
     envelope_start_.emplace(cell_pressure_->envelope_lo(), cell_pressure_->envelope_hi());
   if (!cycling_) return false;
-  if (cell_pressure_ && load_.confining_pressure > 0) {
-    double side_force = 0;
-    for (std::size_t w : side_walls_) side_force += std::abs(sim.walls()[w].force_on_wall.y());
-    wall_load_sum_ += side_force / (2 * load_.confining_pressure * sim.domain().size().x() * specimen_.specimen_height);
-    ++wall_load_steps_;
-  }
+  if (cell_pressure_ && load_.confining_pressure > 0) measure_sides();
   const double cycles = control_->cycles(sim.time());
   if (static_cast<long>(std::floor(cycles)) > cycles_recorded_) {
     record_specimen_state(static_cast<double>(cycles_recorded_ + 1));
@@ -245,12 +261,9 @@ TorsionShearResult TorsionShearStage::finish(double ran) {
     const double side_area = 2 * sim.domain().size().x() * specimen_.specimen_height;
     r.side_envelope_inward_travel = 0.5 * ((cell_pressure_->envelope_lo() - envelope_start_->first) +
                                            (envelope_start_->second - cell_pressure_->envelope_hi()));
-    if (membrane_pressure_) {
-      const PoreWaterGrid& grid = run_.water->grid();
-      double outside = 0;
-      for (std::size_t c = 0; c < grid.cells().cell_count(); ++c) outside += grid.outside_membrane(c);
-      r.membrane_inward_travel = outside / side_area;
-    }
+    if (membrane_pressure_)
+      r.membrane_inward_travel =
+          (run_.water->grid().membrane()->outside_total() - membrane_outside_start_) / side_area;
   }
   // The stage's boundary models end with it; a later stage declares its own.
   std::erase_if(sim.models(), [&](const std::unique_ptr<StepModel>& m) {
@@ -265,7 +278,11 @@ TorsionShearResult TorsionShearStage::finish(double ran) {
   r.consolidation = consolidation_;
   r.liquefaction = detector_.result();
   r.specimen_height = specimen_.specimen_height;
-  if (wall_load_steps_ > 0) r.side_wall_load_fraction = wall_load_sum_ / wall_load_steps_;
+  if (sides_.steps > 0) {
+    r.side_wall_load_fraction = sides_.stops / sides_.steps;
+    r.loaded_area_ratio = sides_.loaded_area / sides_.steps;
+    if (membrane_pressure_) r.membrane_lateral_force_ratio = sides_.membrane_force / sides_.net_pressure_force;
+  }
   r.plate_elements = specimen_.typed.plate.size();
   r.base_elements = specimen_.typed.base.size();
   r.consolidated_specimen = consolidated_specimen_;

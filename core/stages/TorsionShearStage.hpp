@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/stages/ConsolidationWindows.hpp"
 #include "core/stages/CyclicShearControl.hpp"
 #include "core/stages/LiquefactionDetector.hpp"
 #include "core/stages/LoadRamp.hpp"
@@ -36,7 +37,7 @@ class TorsionShearStage {
   double soil_vertical_stress() const;
   void start_cycles();
   void measure();
-  bool settled(double t);
+  void measure_sides();
   // The specimen between base, cap and sides (the membrane's envelopes, or the rigid walls),
   // written as a row of <stage>/specimen_state at `cycle`.
   std::optional<SpecimenState> record_specimen_state(double cycle);
@@ -59,8 +60,12 @@ class TorsionShearStage {
   LiquefactionDetector detector_;
   std::vector<std::size_t> reservoir_;   // the cells above the cap while it is sealed
   std::vector<std::size_t> side_walls_;  // the y walls (stops with membrane sides)
-  double wall_load_sum_ = 0;
-  long wall_load_steps_ = 0;
+  // Sums over the cycles' steps (measure_sides).
+  struct SideLoads {
+    double stops = 0, loaded_area = 0, membrane_force = 0, net_pressure_force = 0;
+    long steps = 0;
+  } sides_;
+  double membrane_outside_start_ = 0;  // m^3 outside the membrane when it was put on
   // The sides' envelopes after the first selection, to compare the membrane's travel with.
   std::optional<std::pair<double, double>> envelope_start_;
   double displacement_ = 0, plate_dz_ = 0;  // plate motion since the stage start
@@ -72,9 +77,7 @@ class TorsionShearStage {
   std::string state_series_;  // <stage>/specimen_state
   long cycles_recorded_ = 0;
   std::optional<SpecimenState> consolidated_specimen_;
-  // Settling: the plate's mean vertical strain rate over a window, checked once the loads are up.
-  double window_;
-  std::optional<double> window_start_, window_dz_;
+  ConsolidationWindows consolidation_windows_;  // the consolidation's end and sigma_v0
   double dt_ = 0;
 };
 

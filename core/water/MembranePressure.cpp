@@ -1,44 +1,39 @@
 #include "core/water/MembranePressure.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
 namespace liqdem {
 
-MembranePressure::MembranePressure(const PoreWaterGrid& grid, double column) : grid_(grid), column_(column) {
-  if (!(column > 0)) throw std::invalid_argument("membrane pressure: column size must be > 0 m, got " + std::to_string(column));
+MembranePressure::MembranePressure(const PoreWaterGrid& grid) : grid_(grid) {}
+
+void MembranePressure::set_cell_pressure(double pressure) {
+  if (!(pressure >= 0)) throw std::invalid_argument("membrane: cell pressure must be >= 0 Pa, got " + std::to_string(pressure));
+  cell_pressure_ = pressure;
 }
 
 void MembranePressure::add_forces(StepContext& ctx) {
+  lateral_force_ = 0;
+  const MembraneSurface* surface = grid_.membrane();
+  if (!surface) return;
   ParticleArrays& p = ctx.particles;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double in = side_inward_y(p.type[i]);
-    if (in == 0.0) continue;
-    p.force[i].y() -= in * grid_.pressure(grid_.specimen_cell(p.position[i])) * std::numbers::pi * p.radius[i] * p.radius[i];
+  const double area = surface->tile_area(), inv_r = 1.0 / surface->bridge_radius();
+  for (const MembraneSurface::Rest& t : surface->rests()) {
+    const double load = (cell_pressure_ - grid_.pressure(t.cell)) * area;
+    p.force[t.grain] += load * Vec3(-t.dx * inv_r, t.in, -t.dz * inv_r);
+    lateral_force_ += load;
   }
 }
 
-double MembranePressure::added_stiffness(const ParticleArrays& particles) const {
-  if (particles.size() == 0) return 0.0;
+double MembranePressure::added_stiffness(const ParticleArrays&) const {
+  const MembraneSurface* surface = grid_.membrane();
+  if (!surface) return 0.0;
   const CellGrid& cells = grid_.cells();
-  // A cell's y face spans at most ceil(h / column) + 1 columns each way, one side grain each.
-  const double per_face = std::pow(std::ceil(cells.h / column_) + 1.0, 2);
   double min_pore = std::numeric_limits<double>::infinity();
   for (std::size_t c = 0; c < cells.cell_count(); ++c) min_pore = std::min(min_pore, grid_.pore_volume(c));
-  const double r_max = *std::max_element(particles.radius.begin(), particles.radius.end());
-  const double S = per_face * std::numbers::pi * r_max * r_max;
-  // The stable step divides by the lightest mass: return m_min times the largest k_p / m_p.
-  double ratio = 0, m_min = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < particles.size(); ++i) {
-    const double r = particles.radius[i];
-    ratio = std::max(ratio, grid_.parameters().bulk_modulus * std::numbers::pi * r * r * S / min_pore / particles.mass[i]);
-    m_min = std::min(m_min, particles.mass[i]);
-  }
-  return m_min * ratio;
+  return grid_.parameters().bulk_modulus * surface->max_area_per_grain() * cells.h * cells.h / min_pore;
 }
 
 }  // namespace liqdem

@@ -4,27 +4,33 @@
 
 namespace liqdem {
 
-// The pore water pushes the membrane out: F_i = -u_c pi r_i^2 along the inward normal of each side
-// grain (types 3 and 4), u_c the excess pressure of the grain's specimen cell. With eq. (3)'s
-// Pc pi r_i^2 (ConfiningPressure) the grain gets the paper's (Pc - u) pi r_i^2, with the u of its
-// own cell. It is the reciprocal of the volume the grain's membrane patch displaces
-// (SpecimenInMembrane): F . v dt is the work the water's stored energy pays. So it has no floor:
-// where u exceeds Pc the water pushes the patch, and the grain under it, out, and the volume it
-// gains lowers u again. Run it after ConfiningPressure has picked the side grains, which the next
-// water step then moves the membrane with.
+// The membrane's load on the grains it rests on: F_i = sum_t (Pc - u_t) dV_t / dx_i over the tiles
+// t resting on grain i (MembraneSurface), V_t the tile's volume outside the specimen and u_t the
+// excess pressure of the cell the surface is in there. The cell pressure Pc pushes the membrane
+// in, the pore water pushes it out, each on the whole side area: F . dx is the work both pay
+// as the surface sweeps dV, so the coupling with eq. (1) is symmetric, as the cap's is. Its y part
+// is (Pc - u_t) a^2 per tile; a tile on the flank of its grain also pushes the grain along x and z
+// (a^2 (x_i - x_t) / R). It has no floor: where u exceeds Pc the water pushes the surface, and the
+// grain under it, out. Run it after the water's update in the same step, which drapes the surface.
 class MembranePressure : public StepModel {
  public:
-  // column: edge of ConfiningPressure's (x, z) columns, one side grain each [m].
-  MembranePressure(const PoreWaterGrid& grid, double column);
+  explicit MembranePressure(const PoreWaterGrid& grid);
   std::string name() const override { return "membrane_pressure"; }
+  // The cell pressure Pc on the membrane's outside [Pa].
+  void set_cell_pressure(double pressure);
+  double cell_pressure() const { return cell_pressure_; }
   void add_forces(StepContext& ctx) override;
-  // The undrained spring of the side grains of one cell moving together:
-  // Ew pi r^2 S / PV_min per grain, S the most membrane one cell's side grains can carry.
+  // The y force the membrane put on the grains at the last add_forces, summed over both sides
+  // with the inward direction positive [N].
+  double lateral_force() const { return lateral_force_; }
+  // The undrained spring of a grain under the surface of a cell moving with all the cell's
+  // tiles: Ew A_g h^2 / PV_min, A_g the most tile area a grain can carry.
   double added_stiffness(const ParticleArrays& particles) const override;
 
  private:
   const PoreWaterGrid& grid_;
-  double column_;
+  double cell_pressure_ = 0;
+  double lateral_force_ = 0;
 };
 
 }  // namespace liqdem

@@ -138,9 +138,12 @@ void PoreWaterGrid::hold_specimen_under_cap(int plane, std::vector<char> in_cap)
   compute_pore_volume();
 }
 
-void PoreWaterGrid::enclose_in_membrane() {
+void PoreWaterGrid::enclose_in_membrane(const ParticleArrays& particles, int top_plane, double median_radius,
+                                        double largest_diameter) {
   if (!have_pore_volume_) throw std::logic_error("PoreWaterGrid::enclose_in_membrane called before reset_pore_volume");
-  membrane_ = SpecimenInMembrane{std::vector<double>(grid_.cell_count(), 0.0)};
+  membrane_.emplace(grid_, top_plane, median_radius, largest_diameter);
+  membrane_->drape(particles);
+  compute_pore_volume();
 }
 
 void PoreWaterGrid::clear_seals() {
@@ -299,7 +302,7 @@ void PoreWaterGrid::advance(const ParticleArrays& particles, const std::vector<V
                                 std::to_string(particles.size()) + " particles");
   old_pore_.swap(pore_);
   sweep(particles, mean_velocity, dt, transport_ == WaterTransport::WithSkeleton);
-  if (membrane_) membrane_->move(grid_, under_cap_ ? &*under_cap_ : nullptr, particles, mean_velocity, dt);
+  if (membrane_) membrane_->drape(particles);
   compute_pore_volume();
   compute_carried_water(dt);
   if (update_ == WaterUpdate::Explicit)

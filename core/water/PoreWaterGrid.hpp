@@ -12,7 +12,7 @@
 #include "core/geometry/ParticleArrays.hpp"
 #include "core/water/CellGrid.hpp"
 #include "core/water/CellPermeability.hpp"
-#include "core/water/SpecimenInMembrane.hpp"
+#include "core/water/MembraneSurface.hpp"
 #include "core/water/SpecimenUnderCap.hpp"
 #include "core/water/WaterGeometrySweep.hpp"
 
@@ -106,13 +106,15 @@ class PoreWaterGrid {
   // cap moves the water under the whole plane as a piston (SpecimenUnderCap; CapPressure is the
   // matching force). Takes the current pore volumes as PV(t-1) with them so held.
   void hold_specimen_under_cap(int plane, std::vector<char> in_cap);
-  // The y sides are a membrane on the side grains (SpecimenInMembrane; MembranePressure is the
-  // matching force): from here on, the water a side moving in displaces stays in the specimen.
-  // Starts with nothing outside the membrane.
-  void enclose_in_membrane();
+  // The y sides are a membrane draped over the grains (MembraneSurface; MembranePressure is the
+  // matching force) over the cell layers below z plane top_plane: from here on the water between
+  // the surface and the grid's y boundaries is outside the specimen. Its volume at the particles'
+  // positions is taken with the pore volumes as PV(t-1), without a pressure change.
+  void enclose_in_membrane(const ParticleArrays& particles, int top_plane, double median_radius, double largest_diameter);
   bool has_membrane() const { return membrane_.has_value(); }
+  const MembraneSurface* membrane() const { return membrane_ ? &*membrane_ : nullptr; }
   // Volume outside the membrane in a cell (0 without one) [m^3].
-  double outside_membrane(std::size_t cell) const { return membrane_ ? membrane_->outside[cell] : 0.0; }
+  double outside_membrane(std::size_t cell) const { return membrane_ ? membrane_->outside()[cell] : 0.0; }
   // The cell whose water a specimen grain at x is in: the cell holding x, or below a held cap.
   std::size_t specimen_cell(const Vec3& x) const {
     const std::size_t cell = grid_.cell_containing(x);
@@ -208,7 +210,7 @@ class PoreWaterGrid {
   bool drained_[6] = {false, false, false, false, false, false};
   std::vector<char> sealed_[3];  // per axis, per face plane 0..n: 1 if sealed
   std::optional<SpecimenUnderCap> under_cap_;
-  std::optional<SpecimenInMembrane> membrane_;
+  std::optional<MembraneSurface> membrane_;
   bool have_pore_volume_ = false;
 
   std::vector<double> pressure_, pore_, inflow_;

@@ -19,8 +19,8 @@ constexpr double pi = std::numbers::pi;
 
 // Three equal grains in a closed 2 x 2 x 2 grid, two of them on the membrane sides. The water's
 // bound with the paper's seepage form (factor 1) on fixed cells (nothing carried) is
-// 12 V Ew h / PV_min; the membrane's, with columns of h / 2, Ew pi r^2 (9 pi r^2) / PV_min
-// (MembranePressure_test derives both). With kn = 1e4, ks = 0.8e4 the contacts' k_c is
+// 12 V Ew h / PV_min; the membrane's Ew A_g h^2 / PV_min, A_g = pi (d_max + a / sqrt 2)^2 the
+// tiles within a grain's reach (MembranePressure_test derives it). With kn = 1e4, ks = 0.8e4 the contacts' k_c is
 // 3.5 ks = 2.8e4 N/m, so dt = 2 / sqrt((24 k_c + k_water + k_membrane) / m). Only round-off
 // separates the two sides: 1e-12.
 TEST(AddedStiffness, TheStableStepSumsTheModelsOnOneGrain) {
@@ -40,12 +40,18 @@ TEST(AddedStiffness, TheStableStepSumsTheModelsOnOneGrain) {
   PoreWaterGrid grid(domain, h, w);
   grid.set_transport(WaterTransport::FixedCells);
   grid.reset_pore_volume(p);
-  grid.enclose_in_membrane();
-  double min_pore = grid.cells().cell_volume();
-  for (std::size_t c = 0; c < grid.cells().cell_count(); ++c) min_pore = std::min(min_pore, grid.pore_volume(c));
+  // The water's bound takes the cells' pores from the solid alone, the membrane's inside it.
+  auto smallest_pore = [&] {
+    double v = grid.cells().cell_volume();
+    for (std::size_t c = 0; c < grid.cells().cell_count(); ++c) v = std::min(v, grid.pore_volume(c));
+    return v;
+  };
+  const double min_pore = smallest_pore();
+  grid.enclose_in_membrane(p, 2, r, 2 * r);
+  const double min_inside = smallest_pore();
   auto water = std::make_unique<PoreWaterCoupling>(std::move(grid),
                                                    PoreWaterCouplingOptions{SeepageForceForm::ParticleVolume});
-  auto membrane = std::make_unique<MembranePressure>(water->grid(), 0.5 * h);
+  auto membrane = std::make_unique<MembranePressure>(water->grid());
 
   ContactParameters c;
   c.source = StiffnessSource::Direct;
@@ -56,7 +62,8 @@ TEST(AddedStiffness, TheStableStepSumsTheModelsOnOneGrain) {
   const double m = p.mass[0];
   const double contacts = 24 * 2.8e4;
   const double k_water = 12 * p.volume(0) * Ew * h / min_pore;
-  const double k_membrane = Ew * pi * r * r * 9 * pi * r * r / min_pore;
+  const double reach = 2 * r + 0.5 * std::sqrt(2.0) * (h / 5);  // tiles of h / 5 (the median radius)
+  const double k_membrane = Ew * pi * reach * reach * h * h / min_inside;
   EXPECT_NEAR(water->added_stiffness(p), k_water, 1e-12 * k_water);
   EXPECT_NEAR(membrane->added_stiffness(p), k_membrane, 1e-12 * k_membrane);
 

@@ -1,0 +1,153 @@
+// Label `verification` (CI skips it; each run is the README's strip, about 5-10 minutes on one
+// thread). Issue 14's null tests: boundaries that add no water. The wet strip of
+// examples/torsion_quick_wet.json, packed once, is sheared undrained at strain amplitudes far
+// below the ~1e-4 threshold strain of sands, where a granular skeleton answers elastically and
+// builds no pore pressure: whatever ru the run shows is the boundaries' own.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "core/output/ResultReader.hpp"
+#include "core/run/RunCase.hpp"
+#include "tests/support/ScratchDir.hpp"
+
+namespace liqdem {
+namespace {
+
+namespace fs = std::filesystem;
+
+double number(const ResultReader& r, const std::string& key) { return std::get<double>(r.diagnostics().at(key)); }
+
+nlohmann::json example(const char* name) {
+  std::ifstream in(fs::path(LIQDEM_SOURCE_DIR) / "examples" / name);
+  return nlohmann::json::parse(in);
+}
+
+// The wet strip packed once (its packing stage alone), shared by the runs below.
+const fs::path& wet_pack() {
+  static const fs::path file = [] {
+    const fs::path dir = test::scratch_dir("liqdem_reference_boundaries");
+    nlohmann::json c = example("torsion_quick_wet.json");
+    c["stages"] = nlohmann::json::array({c["stages"][0]});
+    RunOptions o;
+    o.threads = 1;
+    o.result_file = dir / "pack.h5";
+    run_case(c, o);
+    return o.result_file;
+  }();
+  return file;
+}
+
+// The shear stage of torsion_quick_wet from the shared packing, at `amplitude` for `cycles`.
+nlohmann::json wet_shear(double amplitude, int cycles) {
+  nlohmann::json base = example("torsion_quick_wet.json");
+  nlohmann::json c = base;
+  c["scene"]["particles"] = {{"density", base["scene"]["particles"]["density"]}};
+  c["start_from"] = {{"result", wet_pack().string()}};
+  c["stages"] = nlohmann::json::array({base["stages"][1]});
+  c["stages"][0]["control"]["amplitude"] = amplitude;
+  c["stages"][0]["control"]["cycles"] = cycles;
+  return c;
+}
+
+struct RuHistory {
+  double largest_abs = 0;           // over the cycles
+  std::vector<double> at_cycle_end; // ru at each cycle's end, from the record nearest it
+};
+
+RuHistory ru_history(const fs::path& result, double frequency, int cycles) {
+  const ResultReader r(result);
+  const SeriesData ru = r.series("shear/pore_pressure_ratio");
+  const double t0 = ru.time.front() + number(r, "shear/consolidation_time_s");
+  RuHistory h;
+  h.at_cycle_end.assign(cycles, 0.0);
+  std::vector<double> gap(cycles, 1e9);
+  for (std::size_t k = 0; k < ru.time.size(); ++k) {
+    const double phase = (ru.time[k] - t0) * frequency;
+    if (phase < 0) continue;
+    h.largest_abs = std::max(h.largest_abs, std::abs(ru.columns[0].values[k]));
+    for (int n = 0; n < cycles; ++n)
+      if (std::abs(phase - (n + 1)) < gap[n]) {
+        gap[n] = std::abs(phase - (n + 1));
+        h.at_cycle_end[n] = ru.columns[0].values[k];
+      }
+  }
+  return h;
+}
+
+fs::path run(const nlohmann::json& c, const std::string& name) {
+  RunOptions o;
+  o.threads = 1;
+  o.result_file = test::scratch_dir("liqdem_reference_boundaries") / (name + ".h5");
+  run_case(c, o);
+  return o.result_file;
+}
+
+// Null test, membrane: Pc = sigma_v = 20 kPa, amplitude 1e-6 for 6 cycles. |ru| <= 0.02: 0.02 of
+// sigma'_0 is 400 Pa, the pressure a volume change of 400 / Ew_eff = 2e-6 (B near 1, Ew / n about
+// 4.5e8 Pa) would give, about 0.2 % of the elastic strain a 1e-6 shear may couple to at most;
+// the issue measured 0.001 with the old membrane. The membrane's travel (the outside volume over
+// the side area) and the sides' envelopes agree within 2 micrometres (0.1 % of the smallest grain's
+// diameter): at 1e-6 no grain rearranges, so both follow the same elastic squeeze, and a membrane
+// that took water the sides did not move (the old per-grain integral: 28 against 139) fails it.
+// The stops take under 2 % of Pc (the issue's goal).
+TEST(ReferenceBoundaries, NullTestMembrane) {
+  const nlohmann::json c = wet_shear(1e-6, 6);
+  const fs::path f = run(c, "null_membrane");
+  const RuHistory h = ru_history(f, c["stages"][0]["control"]["frequency"], 6);
+  const ResultReader r(f);
+  const double membrane = number(r, "shear/membrane_inward_travel_m");
+  const double envelope = number(r, "shear/side_envelope_inward_travel_m");
+  const double stops = number(r, "shear/side_wall_load_fraction");
+  std::printf("null, membrane: max |ru| %.4f; travel membrane %.3g m, envelope %.3g m; stops %.4f of Pc; loaded area "
+              "%.3f; membrane force over (Pc - u) A %.4f\n",
+              h.largest_abs, membrane, envelope, stops, number(r, "shear/loaded_area_ratio"),
+              number(r, "shear/membrane_lateral_force_ratio"));
+  EXPECT_LE(h.largest_abs, 0.02);
+  EXPECT_NEAR(membrane, envelope, 2e-6);
+  EXPECT_LT(stops, 0.02);
+}
+
+// Null test between the rigid y walls (frictionless): the cells see every volume change, so any
+// ru is the skeleton's own; same bound and reason as above.
+TEST(ReferenceBoundaries, NullTestWalls) {
+  nlohmann::json c = wet_shear(1e-6, 6);
+  c["stages"][0]["sides"] = "walls";
+  c["stages"][0].erase("confining_pressure");
+  c["stages"][0]["wall_friction"] = 0.0;
+  const RuHistory h = ru_history(run(c, "null_walls"), c["stages"][0]["control"]["frequency"], 6);
+  std::printf("null, walls: max |ru| %.4f\n", h.largest_abs);
+  EXPECT_LE(h.largest_abs, 0.02);
+}
+
+// Null test dry at constant volume (examples/torsion_quick.json at 1e-6): ru = 1 - sigma_v /
+// sigma_v0 with sigma_v0 the plate's mean over the last consolidation window. One sample of the
+// ringing plate could be off by more than 0.02 of sigma_v0; the mean is not.
+TEST(ReferenceBoundaries, NullTestDryConstantVolume) {
+  nlohmann::json c = example("torsion_quick.json");
+  c["stages"][1]["control"]["amplitude"] = 1e-6;
+  c["stages"][1]["control"]["cycles"] = 6;
+  const RuHistory h = ru_history(run(c, "null_constant_volume"), c["stages"][1]["control"]["frequency"], 6);
+  std::printf("null, dry constant volume: max |ru| %.4f\n", h.largest_abs);
+  EXPECT_LE(h.largest_abs, 0.02);
+}
+
+// Elastic threshold: 1e-5 for 10 cycles, a tenth of the ~1e-4 threshold strain of sands, builds
+// (almost) no pore pressure: ru_max <= 0.03 and no drift, ru after cycle 10 minus after cycle 1
+// <= 0.01 (the issue's bounds; a consolidation still creeping at 5e-4 strain per cycle would add
+// about 0.17 per cycle, and a membrane that leaks or pumps water shows as such a drift).
+TEST(ReferenceBoundaries, ElasticThresholdMembrane) {
+  const nlohmann::json c = wet_shear(1e-5, 10);
+  const RuHistory h = ru_history(run(c, "elastic_membrane"), c["stages"][0]["control"]["frequency"], 10);
+  std::printf("elastic, membrane: max |ru| %.4f; ru after cycle 1 %.4f, after cycle 10 %.4f\n", h.largest_abs,
+              h.at_cycle_end[0], h.at_cycle_end[9]);
+  EXPECT_LE(h.largest_abs, 0.03);
+  EXPECT_LE(h.at_cycle_end[9] - h.at_cycle_end[0], 0.01);
+}
+
+}  // namespace
+}  // namespace liqdem
