@@ -231,6 +231,7 @@ TEST(RunCase, StrainControlledTorsionImposesItsStrainHistory) {
 TEST(RunCase, ConsolidationEndsOnceThePlateSettles) {
   nlohmann::json pack = test_case("torsion_constant_volume_small.json");
   nlohmann::json shear = pack["stages"][1];
+  shear.erase("consolidation_creep_strain");  // the rate alone here (the creep: consolidation_windows_test)
   pack["stages"] = nlohmann::json::array({pack["stages"][0]});
   pack["stages"][0]["end"] = {{"time", 0.12}};
   RunOptions o;
