@@ -94,7 +94,9 @@ fs::path run(const nlohmann::json& c, const std::string& name) {
 // the side area) and the sides' envelopes agree within 2 micrometres (0.1 % of the smallest grain's
 // diameter): at 1e-6 no grain rearranges, so both follow the same elastic squeeze, and a membrane
 // that took water the sides did not move (the old per-grain integral: 28 against 139) fails it.
-// The stops take under 2 % of Pc (the goal).
+// The stops take under 2 % of Pc (the goal). Measured through the CLI on the same case
+// (session 8): max |ru| 0.0055, stops 0.0096 of Pc, but travel 46 micrometres by the membrane
+// against 149 by the envelope: the travel bound fails (docs/liquefaction.md, "Measured").
 TEST(ReferenceBoundaries, NullTestMembrane) {
   const nlohmann::json c = wet_shear(1e-6, 6);
   const fs::path f = run(c, "null_membrane");
