@@ -13,6 +13,25 @@ std::string interval(const nlohmann::json& pair) {
   return "95 % [" + table_cell(pair[0], "%.3f") + ", " + table_cell(pair[1], "%.3f") + "]";
 }
 
+// N_L per specimen state over its seeds (tables written before the states existed have none).
+void print_cycle_count_spreads(std::ostream& out, const nlohmann::json& table) {
+  if (!table.contains("states")) return;
+  out << "N_L over seeds, per state (mean and sd over the liquefied children; run-outs only bound N_L from below):\n";
+  for (const auto& s : table["states"]) {
+    std::string line = "  " + (s.at("values").empty() ? std::string("all children") : s.at("values").dump()) + ": " +
+                       std::to_string(s.at("liquefied").get<int>()) + " of " + std::to_string(s.at("children").get<int>()) +
+                       " liquefied, N_L mean " + table_cell(s.at("mean_cycles"), "%.3f") + " sd " +
+                       table_cell(s.at("sd_cycles"), "%.3f") + " (min " + table_cell(s.at("min_cycles"), "%.3f") + ", max " +
+                       table_cell(s.at("max_cycles"), "%.3f") + ")";
+    if (s.at("run_outs").get<int>() > 0) {
+      line += ", " + std::to_string(s.at("run_outs").get<int>()) + " run-outs (mean with them at their cycles run, a lower bound: " +
+              table_cell(s.at("mean_cycles_lower_bound"), "%.3f") + ")";
+    }
+    if (s.at("failed").get<int>() > 0) line += ", " + std::to_string(s.at("failed").get<int>()) + " without a result";
+    out << line << '\n';
+  }
+}
+
 }  // namespace
 
 void write_text_file(const std::filesystem::path& file, const std::string& text) {
@@ -43,6 +62,7 @@ void print_sweep_table(std::ostream& out, const nlohmann::json& table) {
             "  " + table_cell(row.at("wall_seconds"), "%.1f") + "  " + table_cell(row.at("error"));
     out << line << '\n';
   }
+  print_cycle_count_spreads(out, table);
   const auto& curve = table.at("curve");
   const auto& fit = curve.at("fit");
   if (!fit.is_object()) {

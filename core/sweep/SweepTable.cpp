@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/output/ResultReader.hpp"
+#include "core/sweep/CycleCountSpread.hpp"
 
 namespace liqdem {
 
@@ -83,9 +84,14 @@ json sweep_table_json(const std::vector<SweepAxis>& axes, const std::vector<Swee
   for (const auto& axis : axes) {
     if (axis.pointer.ends_with("/control/cyclic_stress_ratio")) csr_axis = axis.name;
   }
-  json table{{"axes", names}, {"csr_axis", csr_axis}, {"rows", json::array()}};
+  std::vector<std::string> seed_axes;
+  for (const auto& axis : axes) {
+    if (is_seed_axis_pointer(axis.pointer)) seed_axes.push_back(axis.name);
+  }
+  json table{{"axes", names}, {"csr_axis", csr_axis}, {"seed_axes", seed_axes}, {"rows", json::array()}};
   for (const auto& row : rows) table["rows"].push_back(row_json(axes, row));
   table["curve"] = resistance_curve_json(resistance_curve(curve_points(table)));
+  table["states"] = cycle_count_spread_json(cycle_count_spreads(table, seed_axes));
   return table;
 }
 

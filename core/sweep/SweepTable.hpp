@@ -26,8 +26,10 @@ struct SweepRow {
 };
 
 // {"axes": [names], "csr_axis": the axis over /stages/<k>/control/cyclic_stress_ratio or null,
-//  "rows": [...], "curve": resistance_curve_json}. The seed groups of the curve are the rows
-// with equal values on every other axis.
+//  "seed_axes": [the axes over seeds or start_from specimens], "rows": [...],
+//  "curve": resistance_curve_json, "states": cycle_count_spread_json}. The seed groups of the
+// curve are the rows with equal values on every other axis; the states, the rows with equal
+// values on every axis but the seed axes.
 nlohmann::json sweep_table_json(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows);
 // One line per row: child, job, the axes, then the diagnostics; numbers in full precision.
 std::string sweep_table_csv(const nlohmann::json& table);
