@@ -22,6 +22,25 @@ def dataset(result, path):
     return list(struct.unpack("<%dd" % (len(data) // 8), data))
 
 
+def diagnostics(result):
+    """The /diagnostics attributes (numbers as floats, strings as text), from h5dump's listing."""
+    text = subprocess.run(["h5dump", "-A", "-g", "/diagnostics", result], check=True, capture_output=True,
+                          text=True).stdout
+    out, name = {}, None
+    for line in text.splitlines():
+        line = line.strip()
+        if line.startswith('ATTRIBUTE "'):
+            name = line[len('ATTRIBUTE "'):line.rindex('"')]
+        elif name and line.startswith("(0):"):
+            value = line[4:].strip()
+            try:
+                out[name] = float(value)
+            except ValueError:
+                out[name] = value.strip('"')
+            name = None
+    return out
+
+
 def child_figures(result, stage="shear"):
     series = "/series/%s/" % stage
     state_time = dataset(result, series + "specimen_state/time")
@@ -38,7 +57,7 @@ def child_figures(result, stage="shear"):
         k = min(range(len(ru_time)), key=lambda i: abs(ru_time[i] - t))
         ends.append(ru[k])
     return {"ru_at_cycle_ends": ends, "porosity0": porosity[0], "coordination0": coordination[0],
-            "max_ru": max(ru)}
+            "max_ru": max(ru), "diagnostics": diagnostics(result)}
 
 
 def main(folders):

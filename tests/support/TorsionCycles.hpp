@@ -51,4 +51,22 @@ inline TorsionCycles torsion_cycles(const std::filesystem::path& result, double 
   return run;
 }
 
+// ru at the end of each of `count` cycles at `frequency` after the consolidation: the record
+// nearest that time (the series' interval, 1 ms in the campaign's cases, is 2 % of a cycle).
+inline std::vector<double> ru_at_cycle_ends(const std::filesystem::path& result, double frequency, int count) {
+  const ResultReader r(result);
+  const SeriesData ru = r.series("shear/pore_pressure_ratio");
+  const double t_cycles = ru.time.front() + std::get<double>(r.diagnostics().at("shear/consolidation_time_s"));
+  std::vector<double> out;
+  for (int n = 1; n <= count; ++n) {
+    const double t = t_cycles + n / frequency;
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < ru.time.size(); ++k) {
+      if (std::abs(ru.time[k] - t) < std::abs(ru.time[best] - t)) best = k;
+    }
+    out.push_back(ru.columns[0].values[best]);
+  }
+  return out;
+}
+
 }  // namespace liqdem::test_support
