@@ -49,14 +49,16 @@ def child_figures(result, stage="shear"):
     coordination = dataset(result, series + "specimen_state/coordination_number")
     ru_time = dataset(result, series + "pore_pressure_ratio/time")
     ru = dataset(result, series + "pore_pressure_ratio/ru")
-    ends = []
+    ends, peaks = [], []
     # One row at the cycles' start (cycle 0), one at each whole cycle's end, one at the stage's end.
     for t, c in zip(state_time[1:], cycle[1:]):
         if abs(c - round(c)) > 1e-9 or c < 1:
             continue
         k = min(range(len(ru_time)), key=lambda i: abs(ru_time[i] - t))
         ends.append(ru[k])
-    return {"ru_at_cycle_ends": ends, "porosity0": porosity[0], "coordination0": coordination[0],
+        start = state_time[0] + (c - 1) * (t - state_time[0]) / c
+        peaks.append(max(v for tt, v in zip(ru_time, ru) if start <= tt <= t))
+    return {"ru_at_cycle_ends": ends, "ru_peaks": peaks, "porosity0": porosity[0], "coordination0": coordination[0],
             "max_ru": max(ru), "diagnostics": diagnostics(result)}
 
 
@@ -76,7 +78,8 @@ def main(folders):
             per_cycle.setdefault(key, []).append(fig["ru_at_cycle_ends"])
             print("child %d %s: N_L %s, porosity %.3f, Z_m %.2f, ru at cycle ends %s" % (
                 row["child"], json.dumps(row["values"]), row["cycles_to_liquefaction"], fig["porosity0"],
-                fig["coordination0"], " ".join("%.3f" % v for v in fig["ru_at_cycle_ends"])))
+                fig["coordination0"], " ".join("%.3f" % v for v in fig["ru_at_cycle_ends"])) +
+              ", peaks per cycle " + " ".join("%.3f" % v for v in fig["ru_peaks"]))
         for key, runs in per_cycle.items():
             cycles = min(len(r) for r in runs)
             for n in range(cycles):

@@ -2,6 +2,7 @@
 // with a JSON pointer into the sweep and the child named.
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -146,6 +147,28 @@ TEST(SweepSchema, ShippedSweepsAreValidForTheSchemaAndTheParser) {
   const std::string command = "python3 " + source + "/tests/scene/validate_with_schema.py " + source +
                               "/schema/sweep.schema.json " + example;
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
+}
+
+// The campaign's documents behind docs/liquefaction.md, each valid and planned as it ran: the
+// packing sweep gives one child per seed (specimens alone are not split), the shears one child
+// per specimen file.
+TEST(SweepSchema, CampaignSweepsOfTheLiquefactionDocsAreValid) {
+  const std::filesystem::path folder = std::filesystem::path(LIQDEM_SOURCE_DIR) / "docs" / "liquefaction";
+  std::size_t documents = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() != ".json") continue;
+    ++documents;
+    SweepOptions options;
+    options.base_folder = folder.string();
+    std::ifstream in(entry.path());
+    const auto sweep = json::parse(in);
+    const auto errors = validate_sweep(sweep, options);
+    for (const auto& e : errors) ADD_FAILURE() << entry.path().filename() << " " << e.path << ": " << e.message;
+    if (!errors.empty()) continue;
+    const auto plan = plan_sweep(sweep, options);
+    EXPECT_EQ(plan.children.size(), sweep.at("axes").at(0).at("values").size()) << entry.path().filename();
+  }
+  EXPECT_GE(documents, 6u);
 }
 
 struct Malformed {
