@@ -149,9 +149,9 @@ TEST(SweepSchema, ShippedSweepsAreValidForTheSchemaAndTheParser) {
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
 }
 
-// The campaign's documents behind docs/liquefaction.md, each valid and planned as it ran: the
-// packing sweep gives one child per seed (specimens alone are not split), the shears one child
-// per specimen file.
+// The campaign's documents behind docs/liquefaction.md, each valid and planned as it ran: one
+// child per combination of the axes' values (the packing sweep one per seed, specimens alone
+// not being split; the shears one per specimen file and stress ratio).
 TEST(SweepSchema, CampaignSweepsOfTheLiquefactionDocsAreValid) {
   const std::filesystem::path folder = std::filesystem::path(LIQDEM_SOURCE_DIR) / "docs" / "liquefaction";
   std::size_t documents = 0;
@@ -165,8 +165,9 @@ TEST(SweepSchema, CampaignSweepsOfTheLiquefactionDocsAreValid) {
     const auto errors = validate_sweep(sweep, options);
     for (const auto& e : errors) ADD_FAILURE() << entry.path().filename() << " " << e.path << ": " << e.message;
     if (!errors.empty()) continue;
-    const auto plan = plan_sweep(sweep, options);
-    EXPECT_EQ(plan.children.size(), sweep.at("axes").at(0).at("values").size()) << entry.path().filename();
+    std::size_t combinations = 1;
+    for (const auto& axis : sweep.at("axes")) combinations *= axis.at("values").size();
+    EXPECT_EQ(plan_sweep(sweep, options).children.size(), combinations) << entry.path().filename();
   }
   EXPECT_GE(documents, 6u);
 }
