@@ -48,9 +48,14 @@ std::vector<CycleCountSpread> cycle_count_spreads(const json& table, const std::
   }
   for (std::size_t k = 0; k < states.size(); ++k) {
     const auto& n = liquefied_cycles[k];
-    if (n.empty()) continue;
     double sum = 0.0;
     for (double v : n) sum += v;
+    if (!run_out_cycles[k].empty()) {
+      double bound = sum;
+      for (double v : run_out_cycles[k]) bound += v;
+      states[k].mean_cycles_lower_bound = bound / static_cast<double>(n.size() + run_out_cycles[k].size());
+    }
+    if (n.empty()) continue;
     const double mean = sum / static_cast<double>(n.size());
     states[k].mean_cycles = mean;
     states[k].min_cycles = *std::min_element(n.begin(), n.end());
@@ -59,10 +64,6 @@ std::vector<CycleCountSpread> cycle_count_spreads(const json& table, const std::
       double squares = 0.0;
       for (double v : n) squares += (v - mean) * (v - mean);
       states[k].sd_cycles = std::sqrt(squares / static_cast<double>(n.size() - 1));
-    }
-    if (!run_out_cycles[k].empty()) {
-      for (double v : run_out_cycles[k]) sum += v;
-      states[k].mean_cycles_lower_bound = sum / static_cast<double>(n.size() + run_out_cycles[k].size());
     }
   }
   return states;

@@ -68,6 +68,9 @@ TEST(CycleCountSpread, SpecimensGivenByStartFromAreSeedsAndNoSeedAxisMakesOneSta
   EXPECT_EQ(states.size(), 2u);
   EXPECT_FALSE(states[1].mean_cycles);
   EXPECT_EQ(states[1].run_outs, 1);
+  // Only run-outs: no mean, but the bound from the cycles they ran.
+  ASSERT_TRUE(states[1].mean_cycles_lower_bound);
+  EXPECT_EQ(*states[1].mean_cycles_lower_bound, 6.0);
 }
 
 }  // namespace
