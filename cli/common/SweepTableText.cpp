@@ -1,5 +1,6 @@
 #include "cli/common/SweepTableText.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -16,8 +17,11 @@ std::string interval(const nlohmann::json& pair) {
 // N_L per specimen state over its seeds (tables written before the states existed have none).
 void print_cycle_count_spreads(std::ostream& out, const nlohmann::json& table) {
   if (!table.contains("states")) return;
+  const auto& states = table["states"];
+  // A sweep without a torsion stage has no N_L to summarise.
+  if (std::all_of(states.begin(), states.end(), [](const auto& s) { return s.at("children") == s.at("without_result"); })) return;
   out << "N_L over seeds, per state (mean and sd over the liquefied children; run-outs only bound N_L from below):\n";
-  for (const auto& s : table["states"]) {
+  for (const auto& s : states) {
     std::string line = "  " + (s.at("values").empty() ? std::string("all children") : s.at("values").dump()) + ": " +
                        std::to_string(s.at("liquefied").get<int>()) + " of " + std::to_string(s.at("children").get<int>()) +
                        " liquefied, N_L mean " + table_cell(s.at("mean_cycles"), "%.3f") + " sd " +
@@ -27,7 +31,7 @@ void print_cycle_count_spreads(std::ostream& out, const nlohmann::json& table) {
       line += ", " + std::to_string(s.at("run_outs").get<int>()) + " run-outs (mean with them at their cycles run, a lower bound: " +
               table_cell(s.at("mean_cycles_lower_bound"), "%.3f") + ")";
     }
-    if (s.at("failed").get<int>() > 0) line += ", " + std::to_string(s.at("failed").get<int>()) + " without a result";
+    if (s.at("without_result").get<int>() > 0) line += ", " + std::to_string(s.at("without_result").get<int>()) + " without a result";
     out << line << '\n';
   }
 }

@@ -36,7 +36,7 @@ std::vector<CycleCountSpread> cycle_count_spreads(const json& table, const std::
     ++state.children;
     const auto& liquefied = row.at("liquefied");
     if (!liquefied.is_boolean() || row.at("state") != "succeeded") {
-      ++state.failed;
+      ++state.without_result;
     } else if (liquefied.get<bool>()) {
       ++state.liquefied;
       liquefied_cycles[k].push_back(row.at("cycles_to_liquefaction").get<double>());
@@ -76,7 +76,7 @@ json cycle_count_spread_json(const std::vector<CycleCountSpread>& states) {
                    {"children", s.children},
                    {"liquefied", s.liquefied},
                    {"run_outs", s.run_outs},
-                   {"failed", s.failed},
+                   {"without_result", s.without_result},
                    {"mean_cycles", optional_json(s.mean_cycles)},
                    {"sd_cycles", optional_json(s.sd_cycles)},
                    {"min_cycles", optional_json(s.min_cycles)},

@@ -16,7 +16,7 @@ struct CycleCountSpread {
   int children = 0;
   int liquefied = 0;
   int run_outs = 0;
-  int failed = 0;  // no N_L at all: failed, cancelled or unfinished children
+  int without_result = 0;  // no N_L at all: failed, cancelled, unfinished, or no torsion stage
   // Over the liquefied children; nullopt when none liquefied (sd: when fewer than two did).
   std::optional<double> mean_cycles, sd_cycles, min_cycles, max_cycles;
   // With run-outs: the mean counting each at the cycles it ran, a lower bound of the true mean.

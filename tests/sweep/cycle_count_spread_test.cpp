@@ -47,7 +47,7 @@ TEST(CycleCountSpread, MeanAndSdPerStateOverItsSeedsWithRunOutsApart) {
   // One liquefied: a mean but no sd; the run-out bounds the mean from below at its 6 cycles.
   EXPECT_EQ(states[1]["liquefied"], 1);
   EXPECT_EQ(states[1]["run_outs"], 1);
-  EXPECT_EQ(states[1]["failed"], 1);
+  EXPECT_EQ(states[1]["without_result"], 1);
   EXPECT_EQ(states[1]["mean_cycles"], 4.0);
   EXPECT_TRUE(states[1]["sd_cycles"].is_null());
   EXPECT_NEAR(states[1]["mean_cycles_lower_bound"].get<double>(), 5.0, 1e-12);
