@@ -4,6 +4,7 @@
 // 20 mm sqrt(N / 1000), periodic in x, walls in y, floor at z = 0. Shared by liqdem_packing_bench,
 // liqdem_water_bench and liqdem_kernels_bench.
 #include <filesystem>
+#include <functional>
 
 #include "core/geometry/Domain.hpp"
 #include "core/geometry/ParticleArrays.hpp"
@@ -21,8 +22,23 @@ struct Bed {
 // The peers' contact parameters (restitution 0.5, friction 0.5, ks = kn).
 ContactParameters peer_contact();
 
-// The bed's box with walls y_lo, y_hi and base, the peers' step (kTimeStep) and skin.
-Simulation make_simulation(const Bed& bed, int threads);
+// The bed's box with walls y_lo, y_hi and base, the peers' step (kTimeStep) and skin, prepared; a
+// spatial reorder of the particles every reorder_interval steps (0: never; SimulationSettings).
+Simulation make_simulation(const Bed& bed, int threads, long long reorder_interval = 0);
+
+// The bed's particles in a random order (seeded), as after long mixing or from another code.
+void shuffle_order(Bed& bed, std::uint64_t seed);
+
+struct BedTiming {
+  double psps;         // particle-steps per second of wall time
+  double cpu_psps;     // per second of CPU time summed over threads: the figure load hardly moves
+  std::size_t builds;  // neighbour-list builds during the timed steps
+};
+
+// The packing bench's figure: `steps` timed steps on the bed after 200 to warm lists and caches;
+// `after_timing` sees the simulation once the clock has stopped (the bench writes a result there).
+BedTiming time_steps(const Bed& bed, int threads, long long steps, long long reorder_interval = 0,
+                     const std::function<void(const Simulation&)>& after_timing = {});
 
 // Deposited until the rms speed falls below kSettledVrms, cached in cache_dir as
 // settled_bed_<n>.bin so later runs time the same bed without depositing again.

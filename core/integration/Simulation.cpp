@@ -9,6 +9,7 @@
 
 #include "core/contact/CundallContact.hpp"
 #include "core/contact/NeighbourSkin.hpp"
+#include "core/integration/SpatialOrder.hpp"
 #include "core/integration/StableTimeStep.hpp"
 
 namespace liqdem {
@@ -22,13 +23,41 @@ Simulation::Simulation(Domain domain, ParticleArrays particles, const ContactPar
       settings_(settings),
       neighbours_(settings.neighbour_skin > 0 ? settings.neighbour_skin : default_neighbour_skin(particles_.radius)) {
   threads_ = settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
+  {
+    // Results and restarts name particles by id, so the ids must be 0 .. n-1, each once.
+    std::vector<char> seen(particles_.size(), 0);
+    bool ids_ok = particles_.id.size() == particles_.size();
+    for (std::size_t i = 0; ids_ok && i < particles_.id.size(); ++i) {
+      const std::uint32_t id = particles_.id[i];
+      ids_ok = id < seen.size() && !seen[id];
+      if (ids_ok) seen[id] = 1;
+    }
+    if (!ids_ok)
+      throw std::invalid_argument("simulation: particle ids must name 0 .. " + std::to_string(particles_.size()) +
+                                  " - 1 once each");
+  }
+  if (settings_.reorder_interval < 0) throw std::invalid_argument("reorder_interval must be >= 0 steps");
   contact_.prepare(particles_);
   if (!(settings_.time_step_safety > 0 && settings_.time_step_safety <= 1))
     throw std::invalid_argument("time_step_safety must lie in (0, 1]");
 }
 
-void Simulation::add_model(std::unique_ptr<StepModel> model) {
-  models_.push_back(std::move(model));
+ModelHandle Simulation::add_model(std::unique_ptr<StepModel> model) {
+  const StepPhase phase = model->phase();
+  const auto at = std::find_if(models_.begin(), models_.end(), [&](const auto& m) { return m->phase() > phase; });
+  const auto index = at - models_.begin();
+  models_.insert(at, std::move(model));
+  model_ids_.insert(model_ids_.begin() + index, next_model_id_);
+  prepared_ = false;
+  return {next_model_id_++};
+}
+
+void Simulation::remove_model(ModelHandle handle) {
+  const auto at = std::find(model_ids_.begin(), model_ids_.end(), handle.id);
+  if (at == model_ids_.end())
+    throw std::invalid_argument("simulation: no step model has handle " + std::to_string(handle.id));
+  models_.erase(models_.begin() + (at - model_ids_.begin()));
+  model_ids_.erase(at);
   prepared_ = false;
 }
 
@@ -84,12 +113,13 @@ void Simulation::set_time_step(double dt) {
   prepare();
 }
 
-double Simulation::time_step() {
-  if (!prepared_) prepare();
+double Simulation::time_step() const {
+  if (!prepared_) throw std::logic_error("simulation: the time step is known once prepare() has run on the current scene");
   return dt_;
 }
 
 void Simulation::prepare() {
+  if (prepared_) return;
   if (particles_.size() == 0) throw std::invalid_argument("simulation: the scene has no particles");
   const double limit = stable_time_step();
   if (settings_.time_step > 0) {
@@ -113,6 +143,15 @@ void Simulation::prepare() {
   group_eval_.resize(groups_.size());
   spill_.assign(loop_threads_, ThreadSpill{{}, {}, std::vector<Vec3>(walls_.size())});
   range_max_d2_.assign(loop_threads_, 0.0);
+  // A continued run takes the order its springs were saved in before the list is built.
+  if (pending_history_ && !pending_history_->order.empty()) {
+    const std::vector<std::uint32_t>& order = pending_history_->order;
+    if (order.size() != n) throw std::invalid_argument("contact history: order names a different particle count");
+    const std::vector<std::uint32_t> at = inverse_order(particles_.id);  // at[id] = index
+    std::vector<std::uint32_t> new_to_old(n);
+    for (std::size_t k = 0; k < n; ++k) new_to_old[k] = at[order[k]];
+    reorder_particles(new_to_old);
+  }
   rebuild_neighbours();
   if (pending_history_) apply_history();
   prepared_ = true;
@@ -134,8 +173,22 @@ void Simulation::prepare() {
   }
 }
 
+bool Simulation::reorder_due() const {
+  // Never while preparing: a continued run must keep the order it was saved in.
+  const long long every = settings_.reorder_interval;
+  return prepared_ && every > 0 && steps_ % every == 0 && models_.empty();
+}
+
 void Simulation::rebuild_neighbours() {
-  neighbours_.build(particles_, domain_, loop_threads_);
+  if (reorder_due()) {
+    const double r_max = *std::max_element(particles_.radius.begin(), particles_.radius.end());
+    const PairSprings springs =
+        reorder_particles(spatial_order(particles_, domain_, 2.0 * r_max + neighbours_.skin()));
+    neighbours_.build(particles_, domain_, loop_threads_);
+    set_pair_springs(springs);
+  } else {
+    neighbours_.build(particles_, domain_, loop_threads_);
+  }
   // Spring and dashpot constants change only with the pair, so they are computed here rather
   // than in every step's contact loop.
   const ParticleArrays& p = particles_;
@@ -235,7 +288,48 @@ double Simulation::kick_drift_range(int t) {
 }
 
 bool Simulation::list_outlived() const {
-  return neighbours_.displacement_exceeds_skin(*std::max_element(range_max_d2_.begin(), range_max_d2_.end()));
+  return reorder_due() ||
+         neighbours_.displacement_exceeds_skin(*std::max_element(range_max_d2_.begin(), range_max_d2_.end()));
+}
+
+Simulation::PairSprings Simulation::reorder_particles(std::span<const std::uint32_t> new_to_old) {
+  const std::size_t n = particles_.size();
+  const std::vector<std::uint32_t> old_to_new = inverse_order(new_to_old);
+  PairSprings springs;
+  const NeighbourList& nl = neighbours_;
+  for (std::size_t i = 0; i + 1 < nl.first.size(); ++i)
+    for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k) {
+      if (nl.shear[k].squaredNorm() == 0) continue;
+      const std::uint32_t a = old_to_new[i], b = old_to_new[nl.neighbour[k]];
+      // The spring is j's displacement relative to i: seen from j it is reversed.
+      springs.pairs.insert(springs.pairs.end(), {std::min(a, b), std::max(a, b)});
+      springs.shear.push_back(a < b ? nl.shear[k] : Vec3(-nl.shear[k]));
+    }
+  // The old list names the old indices: nothing of it may carry over into the next build. Its
+  // memory goes too, or it would stay allocated beside the new list's.
+  neighbours_.first = {};
+  neighbours_.neighbour = {};
+  neighbours_.image = {};
+  neighbours_.shear = {};
+  apply_order(particles_, new_to_old);
+  for (std::vector<Vec3>* v : {&velocity_eval_, &angular_eval_})
+    if (v->size() == n) apply_order(*v, new_to_old);
+  for (PlaneWall& w : walls_)
+    if (w.shear.size() == n) apply_order(w.shear, new_to_old);
+  for (RigidGroup& g : groups_)
+    for (std::uint32_t& m : g.members) m = old_to_new[m];
+  contact_.prepare(particles_);  // it keeps per-particle stiffness
+  return springs;
+}
+
+void Simulation::set_pair_springs(const PairSprings& springs) {
+  NeighbourList& nl = neighbours_;
+  for (std::size_t c = 0; c < springs.shear.size(); ++c) {
+    const std::uint32_t i = springs.pairs[2 * c], j = springs.pairs[2 * c + 1];
+    const auto begin = nl.neighbour.begin() + nl.first[i], end = nl.neighbour.begin() + nl.first[i + 1];
+    const auto it = std::lower_bound(begin, end, j);
+    if (it != end && *it == j) nl.shear[it - nl.neighbour.begin()] = springs.shear[c];
+  }
 }
 
 void Simulation::kick_drift() {
@@ -365,8 +459,10 @@ void Simulation::add_contact_forces(double shear_dt) {
   sum_wall_forces();
 }
 
-void Simulation::run_contact_steps(long long steps) {
+void Simulation::run_fused_steps(long long steps) {
   const double h = 0.5 * dt_;
+  // Groups and models need every force of the step before the closing kick.
+  const bool grouped = !groups_.empty(), serial_part = grouped || !models_.empty();
   long long done = 0;
   bool drifted = false;  // the current step has drifted but has no forces yet (list rebuilt)
   while (done < steps) {
@@ -381,6 +477,10 @@ void Simulation::run_contact_steps(long long steps) {
         if (drift) {
 #pragma omp masked
           begin_step_bookkeeping();
+          // The drift of a group's members reads the velocity the bookkeeping just gave it.
+          if (grouped) {
+#pragma omp barrier
+          }
           for (int t = first_range; t < loop_threads_; t += stride) range_max_d2_[t] = kick_drift_range(t);
 #pragma omp barrier
           // Every thread reads the same maxima, so all leave together.
@@ -389,16 +489,36 @@ void Simulation::run_contact_steps(long long steps) {
         drift = true;
         for (int t = first_range; t < loop_threads_; t += stride) add_range_contact_forces(t, dt_);
 #pragma omp barrier
-        for (int t = first_range; t < loop_threads_; t += stride) {
-          add_spills(t);
-          for (std::size_t i = thread_begin_[t]; i < thread_begin_[t + 1]; ++i) close_kick(i, h);
+        if (serial_part) {
+          for (int t = first_range; t < loop_threads_; t += stride) add_spills(t);
+#pragma omp barrier
+#pragma omp masked
+          {
+            // In the order of the per-step loop (run_steps_in_own_regions), for the same bits.
+            sum_wall_forces();
+            if (!models_.empty()) add_model_forces();
+            sum_group_forces();
+            advance_group_velocities(h, time_);
+          }
+#pragma omp barrier
+          for (int t = first_range; t < loop_threads_; t += stride)
+            for (std::size_t i = thread_begin_[t]; i < thread_begin_[t + 1]; ++i) close_kick(i, h);
+        } else {
+          for (int t = first_range; t < loop_threads_; t += stride) {
+            add_spills(t);
+            for (std::size_t i = thread_begin_[t]; i < thread_begin_[t + 1]; ++i) close_kick(i, h);
+          }
         }
         // The spills read here are next written after the next step's drift barrier.
 #pragma omp masked
         {
-          sum_wall_forces();
+          if (!serial_part) sum_wall_forces();
           work_.end_step(groups_, walls_, dt_);
           ++steps_;
+        }
+        // The next bookkeeping changes the groups' velocities, which the closing kick reads.
+        if (grouped) {
+#pragma omp barrier
         }
         if (++s == steps) break;
       }
@@ -439,47 +559,62 @@ void Simulation::finish_kick() {
   for (std::size_t i = 0; i < n; ++i) close_kick(i, h);
 }
 
-void Simulation::step() { run(1); }
+void Simulation::add_model_forces() {
+  // The work meter copies every force around the models; a step on which none of them adds one
+  // (the water between its updates) needs no copy.
+  const bool acting =
+      std::any_of(models_.begin(), models_.end(), [](const auto& m) { return m->adds_forces_this_step(); });
+  if (acting) work_.save_forces(particles_);
+  StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
+  for (auto& m : models_) m->add_forces(ctx);
+  if (acting)
+    work_.add_model_work(particles_, dt_);
+  else
+    work_.add_idle_model_work(particles_, dt_);
+}
 
-void Simulation::run(long long steps) {
-  if (!prepared_) prepare();
-  if (models_.empty() && groups_.empty()) {
-    run_contact_steps(steps);
-    return;
-  }
+void Simulation::run_steps_in_own_regions(long long steps) {
   for (long long s = 0; s < steps; ++s) {
     kick_drift();
     add_contact_forces(dt_);
-    if (!models_.empty()) {
-      // The work meter copies every force around the models; a step on which none of them adds
-      // one (the water between its updates) needs no copy.
-      const bool acting =
-          std::any_of(models_.begin(), models_.end(), [](const auto& m) { return m->adds_forces_this_step(); });
-      if (acting) work_.save_forces(particles_);
-      StepContext ctx{particles_, domain_, settings_.gravity, time_, dt_, loop_threads_};
-      for (auto& m : models_) m->add_forces(ctx);
-      if (acting)
-        work_.add_model_work(particles_, dt_);
-      else
-        work_.add_idle_model_work(particles_, dt_);
-    }
+    if (!models_.empty()) add_model_forces();
     finish_kick();
     work_.end_step(groups_, walls_, dt_);
     ++steps_;
   }
 }
 
+void Simulation::run(long long steps) {
+  if (!prepared_)
+    throw std::logic_error("simulation: the scene changed since it was prepared; call prepare() before stepping");
+  const bool fused = loop_threads_ == 1 || std::all_of(models_.begin(), models_.end(), [](const auto& m) {
+                       return m->runs_inside_parallel_region();
+                     });
+  if (fused)
+    run_fused_steps(steps);
+  else
+    run_steps_in_own_regions(steps);
+}
+
 ContactHistory Simulation::contact_history() const {
   ContactHistory h;
   const NeighbourList& nl = neighbours_;
+  const std::vector<std::uint32_t>& id = particles_.id;
   for (std::size_t i = 0; i + 1 < nl.first.size(); ++i)
     for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k)
       if (nl.shear[k].squaredNorm() > 0) {
-        h.pairs.push_back(static_cast<std::int32_t>(i));
-        h.pairs.push_back(static_cast<std::int32_t>(nl.neighbour[k]));
-        h.shear.push_back(nl.shear[k]);
+        const std::uint32_t a = id[i], b = id[nl.neighbour[k]];
+        h.pairs.push_back(static_cast<std::int32_t>(std::min(a, b)));
+        h.pairs.push_back(static_cast<std::int32_t>(std::max(a, b)));
+        h.shear.push_back(a < b ? nl.shear[k] : Vec3(-nl.shear[k]));
       }
-  for (const PlaneWall& w : walls_) h.wall_shear.push_back(w.shear);
+  const bool in_id_order = std::is_sorted(id.begin(), id.end());
+  for (const PlaneWall& w : walls_) {
+    h.wall_shear.push_back(w.shear);
+    if (!in_id_order && w.shear.size() == id.size())
+      for (std::size_t i = 0; i < id.size(); ++i) h.wall_shear.back()[id[i]] = w.shear[i];
+  }
+  if (!in_id_order) h.order = id;
   return h;
 }
 
@@ -492,18 +627,21 @@ void Simulation::restore_contact_history(ContactHistory history) {
 
 void Simulation::apply_history() {
   const ContactHistory& h = *pending_history_;
-  NeighbourList& nl = neighbours_;
   const std::size_t n = particles_.size();
+  const std::vector<std::uint32_t>& id = particles_.id;
+  const std::vector<std::uint32_t> at = inverse_order(id);  // at[id] = index
+  PairSprings springs;
   for (std::size_t c = 0; c < h.shear.size(); ++c) {
-    const auto i = static_cast<std::size_t>(h.pairs[2 * c]);
-    const auto j = static_cast<std::uint32_t>(h.pairs[2 * c + 1]);
-    if (i >= n || j >= n) throw std::invalid_argument("contact history: particle index out of range");
-    const auto begin = nl.neighbour.begin() + nl.first[i], end = nl.neighbour.begin() + nl.first[i + 1];
-    const auto it = std::lower_bound(begin, end, j);
-    if (it != end && *it == j) nl.shear[it - nl.neighbour.begin()] = h.shear[c];
+    const auto a = static_cast<std::size_t>(h.pairs[2 * c]), b = static_cast<std::size_t>(h.pairs[2 * c + 1]);
+    if (a >= n || b >= n) throw std::invalid_argument("contact history: particle id out of range");
+    const std::uint32_t i = at[a], j = at[b];
+    springs.pairs.insert(springs.pairs.end(), {std::min(i, j), std::max(i, j)});
+    springs.shear.push_back(i < j ? h.shear[c] : Vec3(-h.shear[c]));
   }
+  set_pair_springs(springs);
   for (std::size_t w = 0; w < std::min(walls_.size(), h.wall_shear.size()); ++w)
-    if (h.wall_shear[w].size() == n) walls_[w].shear = h.wall_shear[w];
+    if (h.wall_shear[w].size() == n)
+      for (std::size_t i = 0; i < n; ++i) walls_[w].shear[i] = h.wall_shear[w][id[i]];
   pending_history_.reset();
 }
 
