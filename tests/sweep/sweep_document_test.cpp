@@ -2,6 +2,7 @@
 // with a JSON pointer into the sweep and the child named.
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -146,6 +147,29 @@ TEST(SweepSchema, ShippedSweepsAreValidForTheSchemaAndTheParser) {
   const std::string command = "python3 " + source + "/tests/scene/validate_with_schema.py " + source +
                               "/schema/sweep.schema.json " + example;
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
+}
+
+// The campaign's documents behind docs/liquefaction.md, each valid and planned as it ran: one
+// child per combination of the axes' values (the packing sweep one per seed, specimens alone
+// not being split; the shears one per specimen file and stress ratio).
+TEST(SweepSchema, CampaignSweepsOfTheLiquefactionDocsAreValid) {
+  const std::filesystem::path folder = std::filesystem::path(LIQDEM_SOURCE_DIR) / "docs" / "liquefaction";
+  std::size_t documents = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() != ".json") continue;
+    ++documents;
+    SweepOptions options;
+    options.base_folder = folder.string();
+    std::ifstream in(entry.path());
+    const auto sweep = json::parse(in);
+    const auto errors = validate_sweep(sweep, options);
+    for (const auto& e : errors) ADD_FAILURE() << entry.path().filename() << " " << e.path << ": " << e.message;
+    if (!errors.empty()) continue;
+    std::size_t combinations = 1;
+    for (const auto& axis : sweep.at("axes")) combinations *= axis.at("values").size();
+    EXPECT_EQ(plan_sweep(sweep, options).children.size(), combinations) << entry.path().filename();
+  }
+  EXPECT_GE(documents, 6u);
 }
 
 struct Malformed {
