@@ -69,7 +69,7 @@ Simulation make(const Scene& s, long long reorder, int threads, bool with_group)
       if (s.particles.position[i].z() < 2e-3) lowest.push_back(i);
     sim.add_group(RigidGroup::fixed("base layer", lowest));
   }
-  return sim;
+  return sim;  // unprepared: a restart restores its contact history first
 }
 
 // The particles in ascending id, as results and restarts hold them.
@@ -126,6 +126,8 @@ TEST(SpatialOrder, RunEqualsAnUnreorderedRunWithinRoundOff) {
     const Scene s = falling_lattice(5);
     Simulation plain = make(s, 0, 1, with_group);
     Simulation sorted = make(s, 100, 1, with_group);
+    plain.prepare();
+    sorted.prepare();
     plain.run(3000);
     sorted.run(3000);
     ASSERT_FALSE(std::is_sorted(sorted.particles().id.begin(), sorted.particles().id.end()))
@@ -144,6 +146,8 @@ TEST(SpatialOrder, RunEqualsAnUnreorderedRunWithinRoundOff) {
 TEST(SpatialOrder, SameSeedAndThreadsRepeatBitForBit) {
   const Scene s = falling_lattice(5);
   Simulation a = make(s, 100, 2, false), b = make(s, 100, 2, false);
+  a.prepare();
+  b.prepare();
   a.run(2000);
   b.run(2000);
   EXPECT_TRUE(identical(a.particles(), b.particles()));
@@ -155,6 +159,7 @@ TEST(SpatialOrder, RestartContinuesExactly) {
   for (const bool with_group : {false, true}) {
     const Scene s = falling_lattice(9);
     Simulation whole = make(s, 100, 1, with_group);
+    whole.prepare();
     whole.run(2050);
     Scene saved = s;
     saved.particles = by_id(whole.particles());
@@ -163,6 +168,7 @@ TEST(SpatialOrder, RestartContinuesExactly) {
     Simulation continued = make(saved, 100, 1, with_group);
     continued.restore_contact_history(whole.contact_history());
     continued.resume_from(whole.time(), whole.steps_done());
+    continued.prepare();
     whole.run(1000);
     continued.run(1000);
     EXPECT_TRUE(identical(whole.particles(), continued.particles())) << "with group " << with_group;

@@ -284,6 +284,7 @@ const Malformed kMalformed[] = {
      "give it in Pa"},
     {"settling criterion without a consolidation time", CV,
      R"([{"op":"replace","path":"/stages/1/consolidation_time","value":0},
+         {"op":"remove","path":"/stages/1/consolidation_creep_strain"},
          {"op":"add","path":"/stages/1/consolidation_strain_rate","value":0.01}])",
      "/stages/1/consolidation_strain_rate", "needs a consolidation_time > 0 s"},
     {"creep criterion without a consolidation time", CV,
