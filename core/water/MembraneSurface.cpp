@@ -53,7 +53,9 @@ void MembraneSurface::drape_side(const ParticleArrays& p, int side) {
   const bool periodic = grid_.is_periodic(0);
   std::vector<double>& depth = height_[side];
   std::vector<long>& winner = winner_[side];
-  std::vector<double> best(depth.size(), std::numeric_limits<double>::infinity());
+  // A drape runs every water step: its scratch is kept, not allocated each time.
+  std::vector<double>& best = best_;
+  best.assign(depth.size(), std::numeric_limits<double>::infinity());
   std::fill(winner.begin(), winner.end(), -1);
   // A grain deeper than the surface's deepest tile of the last drape plus a reach cannot win:
   // no surface moves a grain's diameter in one step.

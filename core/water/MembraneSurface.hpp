@@ -62,8 +62,9 @@ class MembraneSurface {
   int per_cell_;          // tiles per cell edge
   double a_;              // tile edge [m]
   double bridge_, reach_; // R and the reach [m]
-  std::vector<double> height_[2];  // per side, per tile (x fastest): y of the surface [m]
+  std::vector<double> height_[2];  // per side, per tile (x fastest): the surface's depth in from the side's boundary [m]
   std::vector<long> winner_[2];    // per side, per tile: grain, or -1
+  std::vector<double> best_;       // a drape's scratch, per tile: the smallest depth offered so far [m]
   double deepest_[2] = {0, 0};     // per side: the largest depth of the surface in from the boundary [m]
   bool draped_ = false;
   std::vector<double> outside_;
