@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -51,16 +52,20 @@ void ConfiningPressure::select_outermost(ParticleArrays& p, const Domain& d) {
   for (std::size_t c = 0; c < lowest_.size(); ++c)
     if (lowest_[c] >= 0) envelope_.push_back(p.position[lowest_[c]].y() - p.radius[lowest_[c]]);
   if (envelope_.empty()) return;
-  auto median = [this] {
+  double column_mean = 0;
+  auto median = [this, &column_mean] {
+    column_mean = std::accumulate(envelope_.begin(), envelope_.end(), 0.0) / static_cast<double>(envelope_.size());
     const auto mid = envelope_.begin() + static_cast<std::ptrdiff_t>(envelope_.size() / 2);
     std::nth_element(envelope_.begin(), mid, envelope_.end());
     return *mid;
   };
   const double lo_side = envelope_lo_ = median();
+  mean_lo_ = column_mean;
   envelope_.clear();
   for (std::size_t c = 0; c < highest_.size(); ++c)
     if (highest_[c] >= 0) envelope_.push_back(p.position[highest_[c]].y() + p.radius[highest_[c]]);
   const double hi_side = envelope_hi_ = median();
+  mean_hi_ = column_mean;
   for (std::size_t c = 0; c < lowest_.size(); ++c) {
     if (lowest_[c] < 0) continue;
     const std::size_t lo = static_cast<std::size_t>(lowest_[c]), hi = static_cast<std::size_t>(highest_[c]);

@@ -38,13 +38,17 @@ class ConfiningPressure : public StepModel {
   // lowest and highest elements [m].
   double envelope_lo() const { return envelope_lo_; }
   double envelope_hi() const { return envelope_hi_; }
+  // The same columns' mean outer extent [m]: every column counts, where the median follows the
+  // middle one.
+  double mean_envelope_lo() const { return mean_lo_; }
+  double mean_envelope_hi() const { return mean_hi_; }
 
  private:
   double pressure_;
   double column_;
   std::vector<int> lowest_, highest_;  // per column: element index, or -1
   std::vector<double> envelope_;       // scratch: the columns' outer extents on one side
-  double envelope_lo_ = 0, envelope_hi_ = 0;
+  double envelope_lo_ = 0, envelope_hi_ = 0, mean_lo_ = 0, mean_hi_ = 0;
 };
 
 }  // namespace liqdem

@@ -216,6 +216,9 @@ struct TorsionShearLoading {
   Sides sides = Sides::Membrane;    // constant volume: always walls
   // Coulomb coefficient of the rigid y walls while the stage runs; absent: material.wall_friction.
   std::optional<double> wall_friction;
+  // Pa: the B check. Once sealed, sigma_v and Pc rise together by this over one loading period and
+  // are held for one more before the cycles start; the result reports du / dsigma.
+  std::optional<double> undrained_load_step;
   LiquefactionCriteria liquefaction;
 };
 

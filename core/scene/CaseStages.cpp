@@ -186,6 +186,7 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
   const auto sides = r.enumeration<Sides>("sides", kSides, Need::Optional, "");
   t.sides = sides.value_or(t.drainage == Drainage::ConstantVolume ? Sides::Walls : Sides::Membrane);
   t.wall_friction = r.number("wall_friction", non_negative(), Need::Optional, "");
+  t.undrained_load_step = r.number("undrained_load_step", positive("Pa"), Need::Optional, "");
   if (const json* l = r.take("liquefaction"))
     t.liquefaction = parse_liquefaction(*l, r.path_of("liquefaction"), ctx.errors);
 
@@ -210,6 +211,10 @@ TorsionShearLoading parse_torsion(ObjectReader& r, const StageContext& ctx) {
   if (t.consolidation_strain_rate && !(t.consolidation_time > 0))
     r.error("consolidation_strain_rate",
             "the settling criterion needs a consolidation_time > 0 s, the longest the consolidation may take");
+  if (t.undrained_load_step && (drainage != Drainage::Undrained || t.sides != Sides::Membrane))
+    r.error("undrained_load_step",
+            "the B check raises sigma_v and Pc together on the sealed specimen: it needs \"undrained\" drainage "
+            "and \"membrane\" sides");
   if (drainage == Drainage::ConstantVolume && t.sides == Sides::Membrane)
     r.error("sides", "constant_volume keeps the rigid y walls: use \"walls\", or \"undrained\" drainage");
   if (drainage == Drainage::Undrained && t.sides == Sides::Membrane && !confining)
@@ -358,8 +363,10 @@ void read_loading(PackingLoading& loading, ObjectReader& r, const StageContext& 
 }
 void read_loading(TorsionShearLoading& loading, ObjectReader& r, const StageContext& ctx, StageSpec& stage) {
   loading = parse_torsion(r, ctx);
+  // The B check's rise and hold take two loading periods before the cycles.
   if (loading.control.frequency > 0)
-    stage.end.time = loading.consolidation_time + loading.control.cycles / loading.control.frequency;
+    stage.end.time = loading.consolidation_time +
+                     (loading.control.cycles + (loading.undrained_load_step ? 2 : 0)) / loading.control.frequency;
 }
 void read_loading(BoilingLoading& loading, ObjectReader& r, const StageContext& ctx, StageSpec& stage) {
   read_end(r, ctx, stage);

@@ -41,7 +41,7 @@ const std::vector<CaseObjectKind>& case_object_kinds() {
        {"type", "name", "water", "end", "records", "friction", "expected_porosity"}},
       {"stage_torsion_shear",
        {"type", "name", "water", "records", "vertical_stress", "confining_pressure", "plate_level",
-        "touch_tolerance", "consolidation_time", "consolidation_strain_rate", "consolidation_creep_strain", "control", "drainage", "sides", "wall_friction",
+        "touch_tolerance", "consolidation_time", "consolidation_strain_rate", "consolidation_creep_strain", "control", "drainage", "sides", "wall_friction", "undrained_load_step",
         "liquefaction"}},
       {"stage_boiling", {"type", "name", "water", "end", "records", "source"}},
       {"stage_hold", {"type", "name", "water", "end", "records"}},

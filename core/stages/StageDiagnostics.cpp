@@ -4,6 +4,7 @@
 #include <variant>
 
 #include "core/stages/SpecimenDiagnostics.hpp"
+#include "core/water/SkemptonB.hpp"
 
 namespace liqdem {
 
@@ -43,8 +44,25 @@ void add(StageAttributes& a, const TorsionShearResult& r) {
     if (r.consolidation->end_creep_strain) a("consolidation_end_creep_strain", *r.consolidation->end_creep_strain);
     a("effective_vertical_stress_at_cycle_start_pa", r.consolidation->vertical_stress);
   }
-  if (r.side_envelope_inward_travel) a("side_envelope_inward_travel_m", *r.side_envelope_inward_travel);
-  if (r.membrane_inward_travel) a("membrane_inward_travel_m", *r.membrane_inward_travel);
+  auto travel = [&a](const std::string& prefix, const TorsionShearResult::SideTravel& t) {
+    a(prefix + "side_envelope_inward_travel_m", t.median_envelope);
+    a(prefix + "side_mean_envelope_inward_travel_m", t.mean_envelope);
+    if (t.membrane) a(prefix + "membrane_inward_travel_m", *t.membrane);
+    if (t.grain_surface) a(prefix + "grain_surface_inward_travel_m", *t.grain_surface);
+  };
+  if (r.side_travel_stage) travel("", *r.side_travel_stage);
+  if (r.side_travel_cycles) travel("cycles_", *r.side_travel_cycles);
+  if (r.load_step) {
+    const TorsionShearResult::LoadStep& s = *r.load_step;
+    a("load_step_increment_pa", s.increment);
+    a("load_step_pore_pressure_rise_pa", s.pore_pressure_rise);
+    a("load_step_B", s.pore_pressure_rise / s.increment);
+    a("load_step_interior_porosity", s.interior_porosity);
+    a("load_step_skeleton_bulk_modulus_pa", s.skeleton_bulk_modulus);
+    a("load_step_expected_B", skempton_B(s.interior_porosity, s.skeleton_bulk_modulus, s.water_bulk_modulus));
+  }
+  if (r.membrane_unsupported_fraction) a("membrane_unsupported_tile_fraction", *r.membrane_unsupported_fraction);
+  if (r.grain_surface_missed_tiles) a.count("grain_surface_missed_tiles", *r.grain_surface_missed_tiles);
   a("time_s", r.time);
   a.flag("liquefied", r.liquefaction.liquefied);
   a("cycles_to_liquefaction", r.liquefaction.cycles_to_liquefaction);

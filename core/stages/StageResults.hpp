@@ -49,8 +49,25 @@ struct TorsionShearResult {
   std::optional<double> side_wall_load_fraction;       // membrane sides: of Pc the y stops took
   std::optional<double> loaded_area_ratio;             // membrane sides: sum(pi r^2) of types 3/4 over the side area
   std::optional<double> membrane_lateral_force_ratio;  // membrane sides in water: its y force over (Pc - u) A
-  std::optional<double> side_envelope_inward_travel;   // m, membrane sides
-  std::optional<double> membrane_inward_travel;        // m, membrane sides in water
+  // Membrane sides: how far in the sides moved [m], over the stage and over the cycles alone.
+  struct SideTravel {
+    double median_envelope = 0;            // the columns' median outer extent (ConfiningPressure)
+    double mean_envelope = 0;              // the same columns' mean outer extent
+    std::optional<double> membrane;        // in water: the surface's mean depth (outside volume over its area)
+    std::optional<double> grain_surface;   // in water: the grains' outer surface along the tiles' lines
+  };
+  std::optional<SideTravel> side_travel_stage, side_travel_cycles;
+  std::optional<double> membrane_unsupported_fraction;  // in water: of the membrane's tiles, those on no grain at the end
+  std::optional<long> grain_surface_missed_tiles;       // in water: tiles whose line met no grain at the end
+  // The B check (undrained_load_step): du / dsigma against 1 / (1 + n K / Ew).
+  struct LoadStep {
+    double increment = 0;               // Pa, on sigma_v and Pc
+    double pore_pressure_rise = 0;      // Pa, du
+    double interior_porosity = 0;       // n when sealed
+    double skeleton_bulk_modulus = 0;   // Pa, K when sealed (SkeletonBulkModulus)
+    double water_bulk_modulus = 0;      // Pa, Ew
+  };
+  std::optional<LoadStep> load_step;
   std::optional<SpecimenState> consolidated_specimen;  // when the cycles start
   std::optional<SpecimenState> final_specimen;         // at the stage's end, when it cycled
 };

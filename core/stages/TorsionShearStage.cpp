@@ -6,9 +6,12 @@
 #include <utility>
 
 #include "core/boundaries/ConfiningPressure.hpp"
+#include "core/stages/ElementTyping.hpp"
 #include "core/stages/SpecimenDiagnostics.hpp"
 #include "core/water/CapPressure.hpp"
 #include "core/water/MembranePressure.hpp"
+#include "core/water/MembraneSurface.hpp"
+#include "core/water/SkeletonBulkModulus.hpp"
 
 namespace liqdem {
 
@@ -57,7 +60,6 @@ TorsionShearStage::TorsionShearStage(StageRun& run, const StageSpec& spec, const
     if (run.water) {
       PoreWaterGrid& grid = run.water->grid();
       grid.enclose_in_membrane(sim.particles(), specimen_.cap, median_radius, specimen_.largest_diameter);
-      membrane_outside_start_ = grid.membrane()->outside_total();
       auto membrane = std::make_unique<MembranePressure>(grid);
       membrane_pressure_ = membrane.get();
       stage_models_.push_back(sim.add_model(std::move(membrane)));
@@ -129,9 +131,9 @@ double TorsionShearStage::soil_vertical_stress() const {
   return (g.member_force.z() - plate_mass_ * run_.sim.gravity().z()) / area_;
 }
 
-void TorsionShearStage::start_cycles() {
+void TorsionShearStage::seal() {
   Simulation& sim = run_.sim;
-  cycling_ = true;
+  sealed_ = true;
   if (load_.drainage != Drainage::Undrained) {
     RigidGroup& g = sim.groups()[plate_group_];
     g.prescribed_velocity[2] = [](double) { return 0.0; };
@@ -169,6 +171,52 @@ void TorsionShearStage::start_cycles() {
   c.vertical_stress = sigma0_;
   consolidation_ = c;
   displacement_ = 0;
+  if (!load_.undrained_load_step || !consolidated_specimen_) {
+    start_cycles();
+    return;
+  }
+  // The B check: K over the bed between the membrane's envelopes, n the interior's.
+  LoadStepRun step;
+  step.start = sim.time();
+  step.u_before = u0_;
+  step.result.increment = *load_.undrained_load_step;
+  step.result.interior_porosity = consolidated_specimen_->interior.porosity;
+  const double volume = sim.domain().size().x() * (cell_pressure_->envelope_hi() - cell_pressure_->envelope_lo()) *
+                        bed_height(sim.particles(), specimen_.base_z);
+  step.result.skeleton_bulk_modulus =
+      skeleton_bulk_modulus(sim.particles(), sim.neighbours(), sim.contact_law(), sim.domain().length_x(), volume);
+  step.result.water_bulk_modulus = run_.water->grid().parameters().bulk_modulus;
+  load_step_ = step;
+  control_->start_at(sim.time() + 2 / load_.control.frequency);
+}
+
+double TorsionShearStage::load_step_rise(double t) const {
+  if (!load_step_) return 0.0;
+  return *load_.undrained_load_step * std::clamp((t - load_step_->start) * load_.control.frequency, 0.0, 1.0);
+}
+
+// Over the hold's second half (the cap and the plate ring as the rise ends) the specimen's mean
+// excess pressure is averaged; du is its rise over the pressure when sealed.
+void TorsionShearStage::observe_load_step() {
+  const double t = run_.sim.time();
+  const double u = specimen_pore_pressure(run_.water->grid(), specimen_.cap);
+  if ((t - load_step_->start) * load_.control.frequency >= 1.5) {
+    load_step_->u_sum += u;
+    ++load_step_->steps;
+  }
+  if (t < control_->start()) return;
+  load_step_->result.pore_pressure_rise = load_step_->u_sum / std::max(1L, load_step_->steps) - load_step_->u_before;
+  // The cycles count ru from the pressure they start at, under the raised loads.
+  u0_ = u;
+  sigma0_ = load_.vertical_stress + *load_.undrained_load_step - u0_;
+  consolidation_->pore_pressure = u0_;
+  consolidation_->vertical_stress = sigma0_;
+  start_cycles();
+}
+
+void TorsionShearStage::start_cycles() {
+  cycling_ = true;
+  if (cell_pressure_) sides_at_cycles_ = side_positions();
 }
 
 void TorsionShearStage::measure() {
@@ -176,7 +224,7 @@ void TorsionShearStage::measure() {
   tau_ = -g.member_force.x() / area_;
   if (run_.water) {
     const double u = specimen_pore_pressure(run_.water->grid(), specimen_.cap);
-    sigma_eff_ = load_.vertical_stress - u;
+    sigma_eff_ = load_.vertical_stress + load_step_rise(run_.sim.time()) - u;
     ru_ = cycling_ ? (u - u0_) / sigma0_ : 0.0;
   } else {
     sigma_eff_ = soil_vertical_stress();
@@ -202,6 +250,40 @@ void TorsionShearStage::measure_sides() {
   ++sides_.steps;
 }
 
+// The envelopes' inward position is half the width they lost, (lo - hi) / 2; the membrane's the
+// mean of both sides' depths in from the grid's y boundaries, the grain surface's per tile. Only
+// their changes are compared: the envelopes and the grain surface sit on the grains' outer points, the
+// membrane bridges the hollows between them.
+TorsionShearStage::SidePositions TorsionShearStage::side_positions() const {
+  SidePositions s;
+  s.median_envelope = 0.5 * (cell_pressure_->envelope_lo() - cell_pressure_->envelope_hi());
+  s.mean_envelope = 0.5 * (cell_pressure_->mean_envelope_lo() - cell_pressure_->mean_envelope_hi());
+  if (membrane_pressure_) {
+    const MembraneSurface& m = *run_.water->grid().membrane();
+    s.membrane = 0.5 * (m.mean_depth(0) + m.mean_depth(1));
+    s.grain_surface = m.grain_surface(run_.sim.particles());
+  }
+  return s;
+}
+
+TorsionShearResult::SideTravel TorsionShearStage::side_travel_since(const SidePositions& from) const {
+  const SidePositions now = side_positions();
+  TorsionShearResult::SideTravel t;
+  t.median_envelope = now.median_envelope - from.median_envelope;
+  t.mean_envelope = now.mean_envelope - from.mean_envelope;
+  if (now.membrane) t.membrane = *now.membrane - *from.membrane;
+  // The grain surface's travel: the mean change over the tiles whose line met a grain both times.
+  double moved = 0;
+  long tiles = 0;
+  for (std::size_t k = 0; k < now.grain_surface.size(); ++k)
+    if (std::isfinite(now.grain_surface[k]) && std::isfinite(from.grain_surface[k])) {
+      moved += now.grain_surface[k] - from.grain_surface[k];
+      ++tiles;
+    }
+  if (tiles > 0) t.grain_surface = moved / static_cast<double>(tiles);
+  return t;
+}
+
 SeriesProbe TorsionShearStage::probe() {
   const double height = specimen_.specimen_height;
   return [this, height](Series s) -> std::optional<std::vector<double>> {
@@ -224,20 +306,21 @@ bool TorsionShearStage::after_step(double) {
   displacement_ += g.velocity.x() * dt_;
   plate_dz_ += g.velocity.z() * dt_;
   const double fraction = ramp_.fraction(sim.time());
-  g.external_force.z() = -fraction * load_.vertical_stress * area_;
+  const double rise = load_step_rise(sim.time());
+  g.external_force.z() = -(fraction * load_.vertical_stress + rise) * area_;
   if (membrane_pressure_)
-    membrane_pressure_->set_cell_pressure(fraction * load_.confining_pressure);
+    membrane_pressure_->set_cell_pressure(fraction * load_.confining_pressure + rise);
   else if (cell_pressure_)
     cell_pressure_->set_pressure(fraction * load_.confining_pressure);
-  if (!cycling_ && ramp_.complete(sim.time()) &&
+  if (!sealed_ && ramp_.complete(sim.time()) &&
       consolidation_windows_.observe(sim.time(), plate_dz_, soil_vertical_stress()))
     control_->start_at(sim.time());
-  if (!cycling_ && sim.time() >= control_->start()) start_cycles();
+  if (!sealed_ && sim.time() >= control_->start()) seal();
   if (!control_->strain_controlled() && cycling_)
     sim.groups()[plate_group_].external_force.x() = control_->plate_force(sim.time(), area_);
   measure();
-  if (cell_pressure_ && !envelope_start_)
-    envelope_start_.emplace(cell_pressure_->envelope_lo(), cell_pressure_->envelope_hi());
+  if (sealed_ && !cycling_) observe_load_step();
+  if (cell_pressure_ && !sides_at_start_) sides_at_start_ = side_positions();
   if (!cycling_) return false;
   if (cell_pressure_ && load_.confining_pressure > 0) measure_sides();
   const double cycles = control_->cycles(sim.time());
@@ -254,17 +337,14 @@ TorsionShearResult TorsionShearStage::finish(double ran) {
   Simulation& sim = run_.sim;
   TorsionShearResult r;
   if (cycling_) r.final_specimen = record_specimen_state(control_->cycles(sim.time()));
-  if (envelope_start_) {
-    // How far in the sides moved over the stage, by the envelopes and, in water, by the volume
-    // the membrane displaced over the side area. The envelope is a median over a rough
-    // surface's columns and moves as its grains rearrange: a rough check on the membrane's
-    // travel, not a measure of volume (docs/water.md, "Membrane sides").
-    const double side_area = 2 * sim.domain().size().x() * specimen_.specimen_height;
-    r.side_envelope_inward_travel = 0.5 * ((cell_pressure_->envelope_lo() - envelope_start_->first) +
-                                           (envelope_start_->second - cell_pressure_->envelope_hi()));
-    if (membrane_pressure_)
-      r.membrane_inward_travel =
-          (run_.water->grid().membrane()->outside_total() - membrane_outside_start_) / side_area;
+  if (sides_at_start_) {
+    r.side_travel_stage = side_travel_since(*sides_at_start_);
+    if (sides_at_cycles_) r.side_travel_cycles = side_travel_since(*sides_at_cycles_);
+    if (const MembraneSurface* m = membrane_pressure_ ? run_.water->grid().membrane() : nullptr) {
+      r.membrane_unsupported_fraction = m->unsupported_tiles() * m->tile_area() / m->side_area();
+      const std::vector<double> g = m->grain_surface(sim.particles());
+      r.grain_surface_missed_tiles = std::count_if(g.begin(), g.end(), [](double D) { return !std::isfinite(D); });
+    }
   }
   // The stage's boundary models end with it; a later stage declares its own.
   for (ModelHandle m : stage_models_) sim.remove_model(m);
@@ -284,6 +364,7 @@ TorsionShearResult TorsionShearStage::finish(double ran) {
   r.plate_elements = specimen_.typed.plate.size();
   r.base_elements = specimen_.typed.base.size();
   r.consolidated_specimen = consolidated_specimen_;
+  if (load_step_ && cycling_) r.load_step = load_step_->result;
   wall_friction_.reset();
   return r;
 }

@@ -38,7 +38,14 @@ class TorsionShearStage {
 
  private:
   double soil_vertical_stress() const;
+  // The consolidation's end: the specimen sealed (in water) and sigma_v0 taken; the cycles start
+  // then, or after the B check's load step.
+  void seal();
   void start_cycles();
+  // The load step's rise on sigma_v and Pc at t [Pa]: 0 before it, then linear over one loading
+  // period to undrained_load_step.
+  double load_step_rise(double t) const;
+  void observe_load_step();
   void measure();
   void measure_sides();
   // The specimen between base, cap and sides (the membrane's envelopes, or the rigid walls),
@@ -69,14 +76,28 @@ class TorsionShearStage {
     double stops = 0, loaded_area = 0, membrane_force = 0, net_pressure_force = 0;
     long steps = 0;
   } sides_;
-  double membrane_outside_start_ = 0;  // m^3 outside the membrane when it was put on
-  // The sides' envelopes after the first selection, to compare the membrane's travel with.
-  std::optional<std::pair<double, double>> envelope_start_;
+  // How far in the sides are, by each measure of TorsionShearResult::SideTravel [m]: at the
+  // stage's first step (after the first selection of side elements) and when the cycles start.
+  struct SidePositions {
+    double median_envelope = 0, mean_envelope = 0;
+    std::optional<double> membrane;
+    std::vector<double> grain_surface;  // in water: per tile (MembraneSurface::grain_surface)
+  };
+  SidePositions side_positions() const;
+  TorsionShearResult::SideTravel side_travel_since(const SidePositions& from) const;
+  std::optional<SidePositions> sides_at_start_, sides_at_cycles_;
   double displacement_ = 0, plate_dz_ = 0;  // plate motion since the stage start
   double sigma0_;                           // effective vertical stress when the cycles start
   double u0_ = 0;                           // pore pressure when the cycles start
   double ru_ = 0, tau_ = 0, sigma_eff_;
-  bool cycling_ = false;
+  bool sealed_ = false, cycling_ = false;
+  // The B check under way: when it started, u before it, the hold's sum of u and its steps.
+  struct LoadStepRun {
+    double start = 0, u_before = 0, u_sum = 0;
+    long steps = 0;
+    TorsionShearResult::LoadStep result;
+  };
+  std::optional<LoadStepRun> load_step_;
   std::optional<ConsolidationResult> consolidation_;
   std::string state_series_;  // <stage>/specimen_state
   long cycles_recorded_ = 0;

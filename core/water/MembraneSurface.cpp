@@ -44,23 +44,11 @@ void MembraneSurface::drape(const ParticleArrays& particles) {
   draped_ = true;
 }
 
-// height_ holds the surface's depth in from the side's boundary, D_t = min_i [e_i + d^2 / (2 R)],
-// e_i the depth of grain i's outer extent; the same form on both sides.
-void MembraneSurface::drape_side(const ParticleArrays& p, int side) {
+template <class Visit>
+void MembraneSurface::for_tiles_in_reach(const ParticleArrays& p, int side, double skip, Visit&& visit) const {
   const double in = side == 0 ? 1.0 : -1.0;
   const double boundary = side == 0 ? grid_.lo.y() : grid_.lo.y() + grid_.n[1] * grid_.h;
-  const double length_x = grid_.n[0] * grid_.h;
   const bool periodic = grid_.is_periodic(0);
-  std::vector<double>& depth = height_[side];
-  std::vector<long>& winner = winner_[side];
-  // A drape runs every water step: its scratch is kept, not allocated each time.
-  std::vector<double>& best = best_;
-  best.assign(depth.size(), std::numeric_limits<double>::infinity());
-  std::fill(winner.begin(), winner.end(), -1);
-  // A grain deeper than the surface's deepest tile of the last drape plus a reach cannot win:
-  // no surface moves a grain's diameter in one step.
-  const double skip = draped_ ? deepest_[side] + reach_ : std::numeric_limits<double>::infinity();
-  const double inv_2r = 0.5 / bridge_;
   const int span = static_cast<int>(std::ceil(reach_ / a_)) + 1;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.type[i] == ParticleType::Base || p.type[i] == ParticleType::LoadingPlate) continue;
@@ -77,15 +65,53 @@ void MembraneSurface::drape_side(const ParticleArrays& p, int side) {
         const double dx = (jx - gx) * a_;
         const double d2 = dx * dx + dz * dz;
         if (d2 > reach_ * reach_) continue;
-        const std::size_t t = static_cast<std::size_t>(k) * nx_ + tx;
-        const double v = e + d2 * inv_2r;
-        if (v < best[t]) {
-          best[t] = v;
-          winner[t] = static_cast<long>(i);
-        }
+        visit(static_cast<std::size_t>(k) * nx_ + tx, d2, e, i);
       }
     }
   }
+}
+
+double MembraneSurface::mean_depth(int side) const {
+  const std::vector<double>& depth = height_[side];
+  return std::accumulate(depth.begin(), depth.end(), 0.0) / static_cast<double>(depth.size());
+}
+
+std::vector<double> MembraneSurface::grain_surface(const ParticleArrays& p) const {
+  const std::size_t tiles = height_[0].size();
+  std::vector<double> first(2 * tiles, std::numeric_limits<double>::infinity());
+  for (int s = 0; s < 2; ++s)
+    for_tiles_in_reach(p, s, std::numeric_limits<double>::infinity(),
+                       [&](std::size_t t, double d2, double e, std::size_t i) {
+                         const double r2 = p.radius[i] * p.radius[i];
+                         double& D = first[s * tiles + t];
+                         if (d2 < r2) D = std::min(D, e + p.radius[i] - std::sqrt(r2 - d2));
+                       });
+  return first;
+}
+
+// height_ holds the surface's depth in from the side's boundary, D_t = min_i [e_i + d^2 / (2 R)],
+// e_i the depth of grain i's outer extent; the same form on both sides.
+void MembraneSurface::drape_side(const ParticleArrays& p, int side) {
+  const double in = side == 0 ? 1.0 : -1.0;
+  const double length_x = grid_.n[0] * grid_.h;
+  const bool periodic = grid_.is_periodic(0);
+  std::vector<double>& depth = height_[side];
+  std::vector<long>& winner = winner_[side];
+  // A drape runs every water step: its scratch is kept, not allocated each time.
+  std::vector<double>& best = best_;
+  best.assign(depth.size(), std::numeric_limits<double>::infinity());
+  std::fill(winner.begin(), winner.end(), -1);
+  // A grain deeper than the surface's deepest tile of the last drape plus a reach cannot win:
+  // no surface moves a grain's diameter in one step.
+  const double skip = draped_ ? deepest_[side] + reach_ : std::numeric_limits<double>::infinity();
+  const double inv_2r = 0.5 / bridge_;
+  for_tiles_in_reach(p, side, skip, [&](std::size_t t, double d2, double e, std::size_t i) {
+    const double v = e + d2 * inv_2r;
+    if (v < best[t]) {
+      best[t] = v;
+      winner[t] = static_cast<long>(i);
+    }
+  });
   deepest_[side] = -std::numeric_limits<double>::infinity();
   const int ny = grid_.n[1];
   for (int k = 0; k < nz_; ++k)

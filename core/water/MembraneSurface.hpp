@@ -53,9 +53,27 @@ class MembraneSurface {
   double supported_area() const { return a_ * a_ * static_cast<double>(rests_.size()); }
   // Upper bound of the tile area one grain can carry: the tiles whose centres lie within reach.
   double max_area_per_grain() const;
+  // The surface's mean depth in from each side's boundary over all its tiles [m]: outside
+  // volume over tile area, so its change is the membrane's travel.
+  double mean_depth(int side) const;
+
+  // The grains' own outer surface, seen along each tile's line (parallel to y through the tile's
+  // centre): the depth in from the side's boundary of the first sphere the line meets,
+  // e_i + r_i - sqrt(r_i^2 - d_it^2) (base and plate grains excluded). It uses neither the
+  // bridging radius nor the drape's winners, so its change is an independent measure of how far
+  // the side moved in. Per tile, both sides (the y = lo side's first, x fastest); infinity where
+  // the line meets no grain (below the lowest free grains, above the highest).
+  std::vector<double> grain_surface(const ParticleArrays& particles) const;
+  // Tiles resting on no grain at the last drape.
+  std::size_t unsupported_tiles() const { return static_cast<std::size_t>(2 * nx_ * nz_) - rests_.size(); }
 
  private:
   void drape_side(const ParticleArrays& particles, int side);
+  // Calls visit(tile, d^2, e, i) for every grain i (base and plate excluded) and tile of `side`
+  // whose centre lies within reach of the grain's in (x, z); e the grain's outer extent's depth
+  // in from the side's boundary. Grains deeper than `skip` are passed over.
+  template <class Visit>
+  void for_tiles_in_reach(const ParticleArrays& particles, int side, double skip, Visit&& visit) const;
 
   CellGrid grid_;
   int nx_, nz_;           // tiles along x and z on each side

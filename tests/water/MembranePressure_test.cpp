@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <vector>
 
 #include "core/boundaries/ConfiningPressure.hpp"
 #include "core/integration/Simulation.hpp"
@@ -231,4 +232,54 @@ TEST(MembranePressure, TheLoadedAreaOfASimpleCubicBlockIsAQuarterPi) {
   confining.select_outermost(p, domain);
   const double side_area = 2 * domain.size().x() * domain.size().z();
   EXPECT_NEAR(side_loaded_area(p) / side_area, pi / 4, 0.005 * pi / 4);
+}
+
+// The grains' own outer surface along the tiles' lines (MembraneSurface::grain_surface), the
+// independent measure the membrane's travel is checked against: for one grain on the y = lo side
+// a tile's line at (x, z) distance d < r meets it at depth y - r - y_lo + r - sqrt(r^2 - d^2) (the
+// closed form, to round-off), every other line meets nothing; a second grain behind the first
+// is hidden where the first covers it. Moving the first in by delta moves every line it meets
+// by delta, and the surface's mean depth (its outside volume over its area) by delta times the
+// share of tiles the grain carries.
+TEST(MembranePressure, TheGrainSurfaceIsTheFirstSphereEachTilesLineMeets) {
+  ParticleArrays p;
+  const double r = 0.002, d_max = 2 * r;
+  p.add(Vec3(0.52 * h, 0.23 * h, 0.61 * h), r, 2650);
+  p.add(Vec3(0.52 * h, 0.80 * h, 0.61 * h), r, 2650);  // behind it: the outermost towards y = hi
+  const CellGrid cells = PoreWaterGrid(grid_domain, h, closed_water(2.2e8)).cells();
+  MembraneSurface s(cells, 2, r, d_max);
+  s.drape(p);
+  const double a = std::sqrt(s.tile_area());
+  const std::size_t tiles = 10 * 10;
+  const std::vector<double> first = s.grain_surface(p);
+  ASSERT_EQ(first.size(), 2 * tiles);
+  std::size_t met = 0;
+  for (int k = 0; k < 10; ++k)
+    for (int i = 0; i < 10; ++i) {
+      const double dx = (i + 0.5) * a - p.position[0].x(), dz = (k + 0.5) * a - p.position[0].z();
+      const double d2 = dx * dx + dz * dz;
+      const double lo = first[static_cast<std::size_t>(k) * 10 + i];
+      const double hi = first[tiles + static_cast<std::size_t>(k) * 10 + i];
+      if (d2 >= r * r) {
+        EXPECT_FALSE(std::isfinite(lo));
+        EXPECT_FALSE(std::isfinite(hi));
+        continue;
+      }
+      ++met;
+      EXPECT_NEAR(lo, p.position[0].y() - std::sqrt(r * r - d2), 1e-15);
+      EXPECT_NEAR(hi, 2 * h - p.position[1].y() - std::sqrt(r * r - d2), 1e-15);
+    }
+  EXPECT_GT(met, 0u);
+
+  const double before = s.mean_depth(0);
+  EXPECT_NEAR(before * s.side_area() / 2, s.outside_total() - s.mean_depth(1) * s.side_area() / 2, 1e-18);
+  const double delta = 1e-6;
+  p.position[0].y() += delta;
+  s.drape(p);
+  const std::vector<double> moved = s.grain_surface(p);
+  for (std::size_t t = 0; t < tiles; ++t)
+    if (std::isfinite(first[t])) EXPECT_NEAR(moved[t] - first[t], delta, 1e-12);
+  const double carried = static_cast<double>(std::count_if(s.rests().begin(), s.rests().end(),
+                                                           [](const MembraneSurface::Rest& t) { return t.in > 0; }));
+  EXPECT_NEAR(s.mean_depth(0) - before, delta * carried / static_cast<double>(tiles), 1e-12);
 }
