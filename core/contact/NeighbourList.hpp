@@ -46,4 +46,18 @@ class NeighbourList {
   std::vector<std::uint32_t> cell_start_, cell_particle_;
 };
 
+// Calls f(i, j, k, branch) for every listed pair whose spheres overlap: k is the pair's entry in
+// the list, branch the vector from i's centre to j's periodic image (|branch| > 0).
+template <class Visit>
+void for_each_touching_pair(const NeighbourList& nl, const ParticleArrays& p, double period_x, Visit&& f) {
+  for (std::size_t i = 0; i + 1 < nl.first.size(); ++i)
+    for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k) {
+      const std::uint32_t j = nl.neighbour[k];
+      Vec3 branch = p.position[j] - p.position[i];
+      branch.x() += nl.image[k] * period_x;
+      const double reach = p.radius[i] + p.radius[j], l2 = branch.squaredNorm();
+      if (l2 < reach * reach && l2 > 0.0) f(i, std::size_t{j}, std::size_t{k}, branch);
+    }
+}
+
 }  // namespace liqdem

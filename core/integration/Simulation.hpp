@@ -171,16 +171,9 @@ class Simulation {
   void for_each_overlap(Visit&& f) const {
     const ParticleArrays& p = particles_;
     const NeighbourList& nl = neighbours_;
-    const double L = domain_.length_x();
-    for (std::size_t i = 0; i + 1 < nl.first.size(); ++i) {
-      for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k) {
-        const std::uint32_t j = nl.neighbour[k];
-        Vec3 d = p.position[j] - p.position[i];
-        d.x() += nl.image[k] * L;
-        const double overlap = p.radius[i] + p.radius[j] - d.norm();
-        if (overlap > 0) f(i, std::size_t{j}, overlap, nl.shear[k]);
-      }
-    }
+    for_each_touching_pair(nl, p, domain_.length_x(), [&](std::size_t i, std::size_t j, std::size_t k, const Vec3& branch) {
+      f(i, j, p.radius[i] + p.radius[j] - branch.norm(), nl.shear[k]);
+    });
     for (const PlaneWall& w : walls_) {
       for (std::size_t i = 0; i < std::min(p.size(), w.shear.size()); ++i) {
         const double overlap = p.radius[i] - w.distance(p.position[i]);

@@ -6,17 +6,11 @@ namespace liqdem {
 
 GrainContacts touching_grains(const ParticleArrays& p, const NeighbourList& list, double period_x) {
   GrainContacts c;
-  for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
-    for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
-      const std::uint32_t j = list.neighbour[k];
-      Vec3 d = p.position[j] - p.position[i];
-      d.x() += list.image[k] * period_x;
-      const double distance = d.norm();
-      if (distance >= p.radius[i] + p.radius[j] || distance == 0.0) continue;
-      c.i.push_back(static_cast<std::uint32_t>(i));
-      c.j.push_back(j);
-      c.normal.push_back(d / distance);
-    }
+  for_each_touching_pair(list, p, period_x, [&](std::size_t i, std::size_t j, std::size_t, const Vec3& branch) {
+    c.i.push_back(static_cast<std::uint32_t>(i));
+    c.j.push_back(static_cast<std::uint32_t>(j));
+    c.normal.push_back(branch.normalized());
+  });
   return c;
 }
 

@@ -14,16 +14,10 @@ double skeleton_bulk_modulus(const ParticleArrays& particles, const NeighbourLis
     throw std::invalid_argument(msg.str());
   }
   double sum = 0.0;
-  const NeighbourList& nl = neighbours;
-  for (std::size_t i = 0; i + 1 < nl.first.size(); ++i)
-    for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k) {
-      const std::uint32_t j = nl.neighbour[k];
-      Vec3 l = particles.position[j] - particles.position[i];
-      l.x() += nl.image[k] * length_x;
-      const double l2 = l.squaredNorm();
-      const double reach = particles.radius[i] + particles.radius[j];
-      if (l2 < reach * reach) sum += contact.normal_stiffness(i, j) * l2;
-    }
+  for_each_touching_pair(neighbours, particles, length_x,
+                         [&](std::size_t i, std::size_t j, std::size_t, const Vec3& branch) {
+                           sum += contact.normal_stiffness(i, j) * branch.squaredNorm();
+                         });
   return sum / (9.0 * volume);
 }
 
