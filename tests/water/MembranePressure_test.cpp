@@ -278,7 +278,9 @@ TEST(MembranePressure, TheGrainSurfaceIsTheFirstSphereEachTilesLineMeets) {
   s.drape(p);
   const std::vector<double> moved = s.grain_surface(p);
   for (std::size_t t = 0; t < tiles; ++t)
-    if (std::isfinite(first[t])) EXPECT_NEAR(moved[t] - first[t], delta, 1e-12);
+    if (std::isfinite(first[t])) {
+      EXPECT_NEAR(moved[t] - first[t], delta, 1e-12);
+    }
   const double carried = static_cast<double>(std::count_if(s.rests().begin(), s.rests().end(),
                                                            [](const MembraneSurface::Rest& t) { return t.in > 0; }));
   EXPECT_NEAR(s.mean_depth(0) - before, delta * carried / static_cast<double>(tiles), 1e-12);
