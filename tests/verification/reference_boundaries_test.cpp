@@ -1,5 +1,5 @@
-// Label `verification` (CI skips it; each run is the README's strip, about 5-10 minutes on one
-// thread). Issue 14's null tests: boundaries that add no water. The wet strip of
+// Label `verification` (CI skips it; each run is the README's strip, on one thread 8-48 minutes
+// of wall time on the shared machine of session 9, the wet membrane cases the longest). Issue 14's null tests: boundaries that add no water. The wet strip of
 // examples/torsion_quick_wet.json, packed once, is sheared undrained at strain amplitudes far
 // below the ~1e-4 threshold strain of sands, where a granular skeleton answers elastically and
 // builds no pore pressure: whatever ru the run shows is the boundaries' own.
@@ -103,6 +103,8 @@ fs::path run(const nlohmann::json& c, const std::string& name) {
 // would raise u by Ew dV / PV, about 100 kPa. What the bound catches is a surface that moves
 // while the grains under it do not (or the reverse): a membrane whose water is tied to no
 // surface, like the per-grain integral of session 7 (28 against 139 micrometres at rest).
+// Measured (session 9, 48 min at a load of 14-19): max |ru| 0.0054, stops 0.0096 of Pc, over the
+// cycles membrane 0.052 and grain surface 0.388 micrometres.
 TEST(ReferenceBoundaries, NullTestMembrane) {
   const nlohmann::json c = wet_shear(1e-6, 6);
   const fs::path f = run(c, "null_membrane");
@@ -132,7 +134,8 @@ TEST(ReferenceBoundaries, NullTestMembrane) {
 // mean excess pressure over the hold's second half). Skempton's B = 1 / (1 + n K / Ew), n the
 // interior porosity and K the skeleton's bulk modulus when sealed (SkeletonBulkModulus, the Voigt
 // estimate), Ew the water's 2.2e8 Pa. Within 0.03: see the bound's reasoning in
-// docs/liquefaction.md, "Undrained B".
+// docs/liquefaction.md, "Undrained B". Measured (session 9, 33 min at a load of 14-19): 1.013
+// against 0.989 (n 0.399, K 5.95e6 Pa); above 1 as the plate's area exceeds the specimen's.
 TEST(ReferenceBoundaries, UndrainedBWithTheMembrane) {
   nlohmann::json c = wet_shear(1e-6, 1);
   c["stages"][0]["undrained_load_step"] = 2000.0;
@@ -147,7 +150,7 @@ TEST(ReferenceBoundaries, UndrainedBWithTheMembrane) {
 }
 
 // Null test between the rigid y walls (frictionless): the cells see every volume change, so any
-// ru is the skeleton's own; same bound and reason as above.
+// ru is the skeleton's own; same bound and reason as above. Measured (session 9): 0.0016.
 TEST(ReferenceBoundaries, NullTestWalls) {
   nlohmann::json c = wet_shear(1e-6, 6);
   c["stages"][0]["sides"] = "walls";
@@ -160,7 +163,8 @@ TEST(ReferenceBoundaries, NullTestWalls) {
 
 // Null test dry at constant volume (examples/torsion_quick.json at 1e-6): ru = 1 - sigma_v /
 // sigma_v0 with sigma_v0 the plate's mean over the last consolidation window. One sample of the
-// ringing plate could be off by more than 0.02 of sigma_v0; the mean is not.
+// ringing plate could be off by more than 0.02 of sigma_v0; the mean is not. Measured (session
+// 9): 0.0003.
 TEST(ReferenceBoundaries, NullTestDryConstantVolume) {
   nlohmann::json c = example("torsion_quick.json");
   c["stages"][1]["control"]["amplitude"] = 1e-6;
