@@ -57,9 +57,11 @@ void add(StageAttributes& a, const TorsionShearResult& r) {
     a("load_step_increment_pa", s.increment);
     a("load_step_pore_pressure_rise_pa", s.pore_pressure_rise);
     a("load_step_B", s.pore_pressure_rise / s.increment);
-    a("load_step_interior_porosity", s.interior_porosity);
     a("load_step_skeleton_bulk_modulus_pa", s.skeleton_bulk_modulus);
-    a("load_step_expected_B", skempton_B(s.interior_porosity, s.skeleton_bulk_modulus, s.water_bulk_modulus));
+    if (s.interior_porosity) {
+      a("load_step_interior_porosity", *s.interior_porosity);
+      a("load_step_expected_B", skempton_B(*s.interior_porosity, s.skeleton_bulk_modulus, s.water_bulk_modulus));
+    }
   }
   if (r.membrane_unsupported_fraction) a("membrane_unsupported_tile_fraction", *r.membrane_unsupported_fraction);
   if (r.grain_surface_missed_tiles) a.count("grain_surface_missed_tiles", *r.grain_surface_missed_tiles);

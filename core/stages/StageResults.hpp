@@ -63,7 +63,7 @@ struct TorsionShearResult {
   struct LoadStep {
     double increment = 0;               // Pa, on sigma_v and Pc
     double pore_pressure_rise = 0;      // Pa, du
-    double interior_porosity = 0;       // n when sealed
+    std::optional<double> interior_porosity;  // n when sealed; none on a specimen with no interior
     double skeleton_bulk_modulus = 0;   // Pa, K when sealed (SkeletonBulkModulus)
     double water_bulk_modulus = 0;      // Pa, Ew
   };

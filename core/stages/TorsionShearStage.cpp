@@ -171,7 +171,7 @@ void TorsionShearStage::seal() {
   c.vertical_stress = sigma0_;
   consolidation_ = c;
   displacement_ = 0;
-  if (!load_.undrained_load_step || !consolidated_specimen_) {
+  if (!load_.undrained_load_step) {
     start_cycles();
     return;
   }
@@ -180,7 +180,7 @@ void TorsionShearStage::seal() {
   step.start = sim.time();
   step.u_before = u0_;
   step.result.increment = *load_.undrained_load_step;
-  step.result.interior_porosity = consolidated_specimen_->interior.porosity;
+  if (consolidated_specimen_) step.result.interior_porosity = consolidated_specimen_->interior.porosity;
   const double volume = sim.domain().size().x() * (cell_pressure_->envelope_hi() - cell_pressure_->envelope_lo()) *
                         bed_height(sim.particles(), specimen_.base_z);
   step.result.skeleton_bulk_modulus =
