@@ -54,6 +54,8 @@ int liqdem_main(int argc, const char* const* argv, service::CaseRunner& runner,
   run->add_option("CASE", options.case_file, "case JSON file")->required()->check(CLI::ExistingFile);
   run->add_option("-o,--output", options.output, "result file (default CASE-stem.h5)");
   run->add_option("--threads", options.threads, "threads (0: all)")->check(CLI::NonNegativeNumber);
+  run->add_option("--progress-file", options.progress_file,
+                  "keep the run's latest progress in this JSON file (rewritten about once a second)");
   auto* validate = app.add_subcommand("validate", "check a case; list every error with its path");
   validate->add_option("CASE", options.case_file, "case JSON file")->required()->check(CLI::ExistingFile);
   auto* plot = app.add_subcommand("plot", "draw the paper's figures from a result file (gnuplot)");

@@ -44,6 +44,7 @@ std::unique_ptr<JobExecutor> make_executor(const DaemonConfig& config, JobQueue&
     };
     settings.poll_interval = milliseconds(config.slurm_poll_seconds);
     settings.command_timeout = milliseconds(config.slurm_command_timeout);
+    settings.submit_tries = config.slurm_submit_tries;
     return std::make_unique<SlurmExecutor>(queue, results, config.data_dir, settings, config.workers);
   }
   return std::make_unique<WorkerPool>(queue, runner, results,

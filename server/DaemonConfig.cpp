@@ -88,6 +88,10 @@ DaemonCommandLine::DaemonCommandLine(CLI::App& app) : app_(app) {
   add_setting("slurm-command-timeout", config_.slurm_command_timeout,
               "seconds a Slurm command may take before it is killed and counted as failed")
       ->capture_default_str();
+  add_setting("slurm-submit-tries", config_.slurm_submit_tries,
+              "sbatch failures of one job (the pauses between them doubling from the poll "
+              "interval up to 5 minutes) after which the job is failed with sbatch's message")
+      ->capture_default_str();
   app.add_option("--config", config_file_, "JSON file with any of the settings above")
       ->check(CLI::ExistingFile);
 }
@@ -144,6 +148,8 @@ void check_daemon_config(const DaemonConfig& config) {
   require(config.slurm_command_timeout >= 1 && config.slurm_command_timeout <= 3600,
           "slurm-command-timeout must be 1..3600 s, got " +
               std::to_string(config.slurm_command_timeout));
+  require(config.slurm_submit_tries >= 1 && config.slurm_submit_tries <= 100,
+          "slurm-submit-tries must be 1..100, got " + std::to_string(config.slurm_submit_tries));
   require(config.threads_per_job >= 0,
           "threads-per-job must be >= 0, got " + std::to_string(config.threads_per_job));
   require(config.max_body_bytes >= 1024,

@@ -35,6 +35,7 @@ struct DaemonConfig {
   std::filesystem::path slurm_liqdem;  // empty: liqdem beside liqdemd
   double slurm_poll_seconds = 2.0;
   double slurm_command_timeout = 30.0;  // s, for each sbatch/squeue/sacct/scancel
+  int slurm_submit_tries = 8;          // sbatch failures of one job before it is failed
 };
 
 // Registers the flags on app; after app.parse(), call finish() to apply --config and check.

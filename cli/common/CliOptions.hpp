@@ -59,6 +59,7 @@ struct CliOptions {
   int limit = 50;
   int offset = 0;
   int threads = 0;
+  std::filesystem::path progress_file;  // run: where the latest progress is kept for another process
   bool quick = false;
   bool no_stability = false;
   std::vector<std::string> cases;

@@ -1,9 +1,12 @@
 #include "cli/local/LocalCommands.hpp"
 
+#include <chrono>
 #include <cstdio>
+#include <optional>
 
 #include "cli/common/ProgressDisplay.hpp"
 #include "core/figures/FigurePlotter.hpp"
+#include "core/run/RunProgressFile.hpp"
 #include "core/verification/VerificationReport.hpp"
 
 namespace liqdem::cli {
@@ -53,9 +56,23 @@ int LocalCommands::run() {
   run_options.cancel = streams_.interrupted;
   ProgressDisplay display(streams_.err, streams_.err_is_terminal && !options_.json,
                           options_.case_file.filename().string());
+  // The progress file is rewritten at most once a second: another process polls it (liqdemd's
+  // Slurm executor, every few seconds), and on a shared file system every rewrite costs.
+  auto progress_file = options_.progress_file;
+  std::optional<std::chrono::steady_clock::time_point> progress_written;
   run_options.on_progress = [&](const RunProgress& progress) {
     display.update({"running", progress.fraction, progress.simulated_time, progress.stage,
                     progress.eta_seconds});
+    const auto now = std::chrono::steady_clock::now();
+    if (progress_file.empty() || (progress_written && now - *progress_written < std::chrono::seconds(1))) return;
+    progress_written = now;
+    try {
+      write_progress_file(progress_file, progress);
+    } catch (const std::runtime_error& error) {
+      // Progress is for watching; a run of hours is not failed for it.
+      streams_.err << error.what() << "; the run goes on without it\n";
+      progress_file.clear();
+    }
   };
   RunSummary summary;
   try {

@@ -21,6 +21,7 @@ struct SlurmSettings {
   std::filesystem::path liqdem;  // the liqdem executable as the compute nodes see it
   std::chrono::milliseconds poll_interval{2000};
   std::chrono::milliseconds command_timeout{30000};
+  int submit_tries = 8;  // sbatch failures of one job (pauses doubling from poll_interval) before it fails
 };
 
 // What the executor makes of a Slurm job state.

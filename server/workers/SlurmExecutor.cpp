@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/run/RunProgressFile.hpp"
 #include "server/EventLog.hpp"
 
 namespace liqdem::service {
@@ -21,6 +22,8 @@ namespace {
 constexpr int kMissingPollsForLost = 3;
 // Repeated Slurm errors (controller down) go to the event log at most this often.
 constexpr auto kErrorLogInterval = std::chrono::seconds(30);
+// The longest pause between two sbatch tries of one job (the pauses double from the poll interval).
+constexpr auto kLongestSubmitPause = std::chrono::minutes(5);
 
 std::string quoted(const std::string& text) {
   std::string out = "'";
@@ -206,6 +209,7 @@ bool SlurmExecutor::follow(const RunningAttempt& attempt,
   if (!current.slurm_job_id) {
     if (const auto found = by_name.find(job_name(attempt.id, attempt.number)); found != by_name.end()) {
       queue_.record_slurm_job(attempt.id, attempt.number, found->second);
+      submit_retries_.erase(attempt.id);  // an sbatch that seemed to fail had reached Slurm
       current.slurm_job_id = found->second;
       log_event("job " + std::to_string(attempt.id) + ": re-attached to Slurm job " +
                 std::to_string(found->second) + " found by its name");
@@ -214,6 +218,7 @@ bool SlurmExecutor::follow(const RunningAttempt& attempt,
              "ended with exit status " + std::to_string(*status));
       return true;
     } else if (attempt.cancel_requested) {
+      submit_retries_.erase(attempt.id);
       queue_.finish_cancelled(attempt.id);
       log_event("job " + std::to_string(attempt.id) + ": cancelled before its batch job was submitted");
       return true;
@@ -249,6 +254,7 @@ bool SlurmExecutor::follow(const RunningAttempt& attempt,
         log_event("job " + std::to_string(attempt.id) + ": " + cancelled.error + " (tried again)");
       }
     }
+    report_progress(attempt.id, folder);
     return false;
   }
   settle(current, phase, state);
@@ -256,6 +262,8 @@ bool SlurmExecutor::follow(const RunningAttempt& attempt,
 }
 
 void SlurmExecutor::submit(JobId id, int attempt, std::optional<JobId> depends_on) {
+  const auto retry = submit_retries_.find(id);
+  if (retry != submit_retries_.end() && SteadyClock::now() < retry->second.next_try) return;
   const auto id_text = std::to_string(id);
   const auto folder = folder_of(id, attempt);
   try {
@@ -278,29 +286,71 @@ void SlurmExecutor::submit(JobId id, int attempt, std::optional<JobId> depends_o
                "# liqdem job " + id_text + ", attempt " + std::to_string(attempt) +
                ", written by liqdemd's Slurm executor. Slurm may run it again after a requeue.\n"
                "date +%s.%N > started\n"
-               "rm -f exit_status ended summary.json\n" +
+               "rm -f exit_status ended summary.json progress.json\n" +
                quoted(settings.liqdem.string()) + " --json run case.json -o " + id_text +
-               ".h5 --threads " + std::to_string(settings.cpus_per_job) + " > summary.json\n"
+               ".h5 --threads " + std::to_string(settings.cpus_per_job) +
+               " --progress-file progress.json > summary.json\n"
                "status=$?\n"
                "date +%s.%N > ended\n"
                "echo $status > exit_status\n"
                "exit $status\n");
     fs::permissions(folder / "run.sh", fs::perms::owner_all, fs::perm_options::add);
   } catch (const std::exception& error) {
+    submit_retries_.erase(id);
     queue_.finish_failed(id, std::string("cannot prepare its Slurm batch job: ") + error.what());
     log_event("job " + id_text + ": failed: cannot prepare its Slurm batch job: " + error.what());
     return;
   }
   const auto submitted = slurm_.submit({job_name(id, attempt), folder, folder / "run.sh"});
   if (!submitted.value) {
-    // Left running with no Slurm id: the next poll looks it up by name, then submits again.
-    log_event("job " + id_text + ": not submitted yet: " + submitted.error);
+    backed_off(id, submitted.error);
     return;
   }
+  submit_retries_.erase(id);
   submitted_at_[id] = WallClock::now();
   queue_.record_slurm_job(id, attempt, *submitted.value);
   log_event("job " + id_text + ": submitted as Slurm job " + std::to_string(*submitted.value) +
             " (attempt " + std::to_string(attempt) + ")");
+}
+
+// A failed sbatch leaves the job running with no Slurm id: a later poll looks it up by name (an
+// sbatch that timed out may have reached Slurm) and only then tries again, after a pause that
+// doubles from the poll interval; after submit_tries failures the job fails with sbatch's reason.
+void SlurmExecutor::backed_off(JobId id, const std::string& error) {
+  const auto now = SteadyClock::now();
+  auto& retry = submit_retries_.try_emplace(id, SubmitRetry{0, now, now}).first->second;
+  ++retry.failures;
+  const auto tries = slurm_.settings().submit_tries;
+  const auto id_text = std::to_string(id);
+  if (retry.failures >= tries) {
+    char over[40];
+    std::snprintf(over, sizeof over, "%.1f", std::chrono::duration<double>(now - retry.first_failure).count());
+    const auto why = "sbatch failed " + std::to_string(retry.failures) + " times in " + over +
+                     " s (--slurm-submit-tries), so it was not submitted; the last time: " + error;
+    submit_retries_.erase(id);
+    queue_.finish_failed(id, why);
+    log_event("job " + id_text + ": failed: " + why);
+    return;
+  }
+  auto pause = std::chrono::duration_cast<SteadyClock::duration>(slurm_.settings().poll_interval);
+  for (int i = 1; i < retry.failures && pause < kLongestSubmitPause; ++i) pause *= 2;
+  pause = std::min<SteadyClock::duration>(pause, kLongestSubmitPause);
+  retry.next_try = now + pause;
+  char text[120];
+  std::snprintf(text, sizeof text, "not submitted (sbatch failure %d of %d; tried again in %.1f s): ",
+                retry.failures, tries, std::chrono::duration<double>(pause).count());
+  log_event("job " + id_text + ": " + text + error);
+}
+
+void SlurmExecutor::report_progress(JobId id, const fs::path& folder) {
+  std::error_code missing;
+  const auto written = fs::last_write_time(folder / "progress.json", missing);
+  if (missing) return;
+  if (const auto seen = progress_seen_.find(id); seen != progress_seen_.end() && seen->second == written) return;
+  const auto progress = read_progress_file(folder / "progress.json");
+  if (!progress) return;  // between the run's rewrites; the next poll reads it
+  queue_.report_progress(id, *progress);
+  progress_seen_[id] = written;
 }
 
 void SlurmExecutor::settle(const RunningAttempt& attempt, SlurmPhase phase,
@@ -313,6 +363,7 @@ void SlurmExecutor::settle(const RunningAttempt& attempt, SlurmPhase phase,
   const auto forget = [&] {
     cancels_sent_.erase(attempt.slurm_job_id.value_or(0));
     submitted_at_.erase(id);
+    progress_seen_.erase(id);
   };
   if (phase == SlurmPhase::completed) {
     std::string problem;

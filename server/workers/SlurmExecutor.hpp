@@ -44,6 +44,12 @@ class SlurmExecutor final : public JobExecutor {
 
  private:
   using WallClock = std::chrono::system_clock;
+  using SteadyClock = std::chrono::steady_clock;
+  struct SubmitRetry {
+    int failures;
+    SteadyClock::time_point first_failure;
+    SteadyClock::time_point next_try;
+  };
   void poll_loop();
   void poll();
   // Handles one running job against Slurm's listing; returns false if it is still in Slurm.
@@ -51,6 +57,10 @@ class SlurmExecutor final : public JobExecutor {
               const std::map<std::string, SlurmJobId>& by_name);
   void submit(JobId id, int attempt, std::optional<JobId> depends_on);
   void settle(const RunningAttempt& attempt, SlurmPhase phase, const std::string& slurm_state);
+  // After a failed sbatch: when to try again, or the job fails once submit_tries are used up.
+  void backed_off(JobId id, const std::string& error);
+  // The run's progress file (liqdem run --progress-file) into the queue, when it changed.
+  void report_progress(JobId id, const std::filesystem::path& folder);
   std::filesystem::path folder_of(JobId id, int attempt) const;
   std::string job_name(JobId id, int attempt) const;
   // What the batch job left in its folder about how its run ended (exit_status), if it ended.
@@ -74,6 +84,8 @@ class SlurmExecutor final : public JobExecutor {
   std::set<SlurmJobId> cancels_sent_;
   std::map<JobId, int> missing_polls_;        // polls in a row that Slurm did not know the job
   std::map<JobId, WallClock::time_point> submitted_at_;
+  std::map<JobId, SubmitRetry> submit_retries_;  // jobs whose sbatch failed, not yet submitted
+  std::map<JobId, std::filesystem::file_time_type> progress_seen_;  // progress file last reported
   WallClock::time_point last_error_logged_{};
 };
 

@@ -10,6 +10,7 @@
 
 #include "cli/CliApp.hpp"
 #include "cli/common/ProgressDisplay.hpp"
+#include "core/run/RunProgressFile.hpp"
 #include "server/Daemon.hpp"
 #include "tests/service/ScriptedCaseRunner.hpp"
 #include "tests/service/ServiceTestSupport.hpp"
@@ -177,6 +178,20 @@ TEST_F(Cli, LocalRunWritesTheResult) {
   EXPECT_NE(run.out.find("wrote " + output.string() + ": 3 steps"), std::string::npos) << run.out;
   EXPECT_EQ(nlohmann::json::parse(read_text(output)).at("tag"), "local");
   EXPECT_EQ(runner_.completed_runs("local"), 1);
+}
+
+TEST_F(Cli, LocalRunKeepsItsProgressInTheProgressFile) {
+  const auto output = folder_.path() / "out.h5";
+  const auto progress_file = folder_.path() / "progress.json";
+  const auto run = liqdem({"run", write_case("case.json", scripted_case(3, 1, "local")), "-o",
+                           output.string(), "--progress-file", progress_file.string()});
+  EXPECT_EQ(run.exit_code, kExitOk) << run.err;
+  const auto progress = read_progress_file(progress_file);
+  ASSERT_TRUE(progress) << "no progress file, or not one: " << read_text(progress_file);
+  EXPECT_EQ(progress->stage, "scripted");
+  EXPECT_GT(progress->fraction, 0.0);
+  EXPECT_LE(progress->fraction, 1.0);
+  EXPECT_FALSE(std::filesystem::exists(progress_file.string() + ".writing")) << "renamed into place";
 }
 
 TEST_F(Cli, LocalRunFailureAndInterruptExitOne) {

@@ -6,9 +6,12 @@
 // tests/slurm/slurm_end_to_end.sh.
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
+#include "core/run/RunProgressFile.hpp"
 #include "server/workers/ChildProcess.hpp"
 #include "server/workers/SlurmCommands.hpp"
 #include "server/workers/SlurmExecutor.hpp"
@@ -154,16 +157,31 @@ TEST(SlurmQueue, AVersionThreeDatabaseGainsSlurmIdsAndKeepsItsRunningJob) {
 }
 
 // Stand-ins for sbatch, squeue, sacct and scancel on PATH, keeping the jobs in a file of
-// "id|name|state" lines that the test rewrites to move a job through Slurm's states.
+// "id|name|state" lines that the test rewrites to move a job through Slurm's states. sbatch
+// appends the time of every call to sbatch_calls; it fails as long as the test left failures in
+// sbatch_failures, and "fails" once after taking the job (as an sbatch whose answer timed out)
+// while the file reaches_slurm exists.
 class FakeSlurm {
  public:
   explicit FakeSlurm(const std::filesystem::path& folder) : folder_(folder) {
     std::filesystem::create_directories(folder_);
     write("sbatch", R"(#!/bin/sh
 for arg; do case $arg in --test-only) exit 0 ;; --job-name=*) name=${arg#--job-name=} ;; esac; done
+date +%s.%N >> "$FAKE_SLURM/sbatch_calls"
+failures=$(cat "$FAKE_SLURM/sbatch_failures" 2>/dev/null || echo 0)
+if [ "$failures" -gt 0 ]; then
+  echo $((failures - 1)) > "$FAKE_SLURM/sbatch_failures"
+  echo "sbatch: error: Batch job submission failed: Unable to contact slurm controller (connect failure)" >&2
+  exit 1
+fi
 n=$(( $(cat "$FAKE_SLURM/count" 2>/dev/null || echo 0) + 1 ))
 echo $n > "$FAKE_SLURM/count"
 echo "$n|$name|PENDING" >> "$FAKE_SLURM/jobs"
+if [ -e "$FAKE_SLURM/reaches_slurm" ]; then
+  rm "$FAKE_SLURM/reaches_slurm"
+  echo "sbatch: error: Batch job submission failed: Socket timed out on send/recv operation" >&2
+  exit 1
+fi
 echo $n
 )");
     write("squeue", "#!/bin/sh\ncat \"$FAKE_SLURM/jobs\" 2>/dev/null; exit 0\n");
@@ -178,6 +196,15 @@ sed -i "s/^$1|\(.*\)|.*/$1|\1|CANCELLED/" "$FAKE_SLURM/jobs"
   ~FakeSlurm() { ::setenv("PATH", old_path_.c_str(), 1); }
   std::string jobs() const { return read_text(folder_ / "jobs"); }
   int submissions() const { return std::atoi(read_text(folder_ / "count").c_str()); }
+  // When sbatch was called (also when it failed), in seconds.
+  std::vector<double> sbatch_calls() const {
+    std::vector<double> times;
+    std::istringstream lines(read_text(folder_ / "sbatch_calls"));
+    for (double time = 0; lines >> time;) times.push_back(time);
+    return times;
+  }
+  void fail_sbatch(int times) { std::ofstream(folder_ / "sbatch_failures") << times << "\n"; }
+  void take_the_next_job_but_fail_sbatch() { std::ofstream(folder_ / "reaches_slurm") << "\n"; }
   void set_state(SlurmJobId id, const std::string& state) {
     auto jobs = parse_job_lines(this->jobs());
     jobs.at(id).state = state;
@@ -200,13 +227,15 @@ sed -i "s/^$1|\(.*\)|.*/$1|\1|CANCELLED/" "$FAKE_SLURM/jobs"
 
 class SlurmExecutorStates : public ::testing::Test {
  protected:
+  static constexpr auto kPoll = 20ms;
   SlurmExecutorStates() : fake_(folder_.path() / "bin"), queue_(folder_.path() / "jobs.sqlite"),
                           results_(folder_.path() / "data") {}
-  std::unique_ptr<SlurmExecutor> executor() {
+  std::unique_ptr<SlurmExecutor> executor(int submit_tries = 8) {
     SlurmSettings settings;
     settings.liqdem = "/bin/true";
-    settings.poll_interval = 20ms;
+    settings.poll_interval = kPoll;
     settings.command_timeout = 5s;
+    settings.submit_tries = submit_tries;
     auto executor = std::make_unique<SlurmExecutor>(queue_, results_, folder_.path() / "data", settings, 4);
     executor->recover(2);
     executor->start();
@@ -218,9 +247,12 @@ class SlurmExecutorStates : public ::testing::Test {
     }
     return std::nullopt;
   }
+  std::filesystem::path batch_folder(JobId id, int attempt) const {
+    return folder_.path() / "data" / "slurm" / (std::to_string(id) + "-" + std::to_string(attempt));
+  }
   // What liqdem run leaves in the batch folder when it succeeds.
   void finish_run(JobId id, int attempt) {
-    const auto folder = folder_.path() / "data" / "slurm" / (std::to_string(id) + "-" + std::to_string(attempt));
+    const auto folder = batch_folder(id, attempt);
     std::filesystem::create_directories(folder);
     std::ofstream(folder / (std::to_string(id) + ".h5")) << "result";
     std::ofstream(folder / "summary.json")
@@ -281,6 +313,78 @@ TEST_F(SlurmExecutorStates, ABatchJobSubmittedButNotRecordedIsFoundByNameNotSubm
   fake_.set_state(77, "COMPLETED");
   ASSERT_TRUE(wait_until([&] { return queue_.find(orphan)->state == JobState::succeeded; }));
   EXPECT_EQ(queue_.attempt_outcomes(orphan), (std::vector<std::string>{"succeeded"}));
+}
+
+TEST_F(SlurmExecutorStates, ARunningBatchJobsProgressFileReachesTheQueue) {
+  const auto id = queue_.submit(kSlurmCase, std::nullopt);
+  auto slurm = executor();
+  ASSERT_TRUE(wait_until([&] { return slurm_id(id).has_value(); }));
+  EXPECT_NE(read_text(batch_folder(id, 1) / "run.sh").find("--progress-file progress.json"), std::string::npos)
+      << "the batch script's run keeps no progress file";
+  fake_.set_state(*slurm_id(id), "RUNNING");
+  // As liqdem run --progress-file writes it on the node.
+  RunProgress progress;
+  progress.fraction = 0.25;
+  progress.simulated_time = 0.4;
+  progress.stage = "shear";
+  progress.particle_steps_per_second = 2.5e5;
+  progress.eta_seconds = 600;
+  write_progress_file(batch_folder(id, 1) / "progress.json", progress);
+  ASSERT_TRUE(wait_until([&] { return queue_.find(id)->progress == 0.25; }));
+  auto job = *queue_.find(id);
+  EXPECT_EQ(job.state, JobState::running);
+  EXPECT_EQ(job.stage, "shear");
+  EXPECT_EQ(job.eta_seconds, 600);
+  EXPECT_EQ(job.particle_steps_per_second, 2.5e5);
+  progress.fraction = 0.5;
+  progress.eta_seconds = 400;
+  write_progress_file(batch_folder(id, 1) / "progress.json", progress);
+  ASSERT_TRUE(wait_until([&] { return queue_.find(id)->progress == 0.5; }));
+  EXPECT_EQ(queue_.find(id)->eta_seconds, 400);
+}
+
+TEST_F(SlurmExecutorStates, FailingSbatchIsTriedAgainWithDoublingPausesThenTheJobFailsWithItsReason) {
+  fake_.fail_sbatch(1000);
+  const auto id = queue_.submit(kSlurmCase, std::nullopt);
+  auto slurm = executor(4);
+  ASSERT_TRUE(wait_until([&] { return queue_.find(id)->state == JobState::failed; }));
+  const auto error = queue_.find(id)->error;
+  EXPECT_NE(error.find("sbatch failed 4 times"), std::string::npos) << error;
+  EXPECT_NE(error.find("Unable to contact slurm controller"), std::string::npos) << error;
+  std::this_thread::sleep_for(10 * kPoll);
+  const auto calls = fake_.sbatch_calls();
+  ASSERT_EQ(calls.size(), 4u) << "tried again after the job failed, or fewer times than --slurm-submit-tries";
+  // The pauses after the 1st, 2nd and 3rd failure: one poll interval, two, four (at least; a
+  // loaded machine only makes them longer).
+  for (std::size_t i = 1; i < calls.size(); ++i) {
+    const double pause = std::chrono::duration<double>(kPoll).count() * static_cast<double>(1 << (i - 1));
+    EXPECT_GE(calls[i] - calls[i - 1], pause) << "between sbatch " << i << " and " << i + 1;
+  }
+  EXPECT_EQ(fake_.submissions(), 0);
+}
+
+TEST_F(SlurmExecutorStates, SbatchFailingTwiceThenTakingTheJobSubmitsItOnce) {
+  fake_.fail_sbatch(2);
+  const auto id = queue_.submit(kSlurmCase, std::nullopt);
+  auto slurm = executor(4);
+  ASSERT_TRUE(wait_until([&] { return slurm_id(id).has_value(); }));
+  EXPECT_EQ(fake_.sbatch_calls().size(), 3u);
+  EXPECT_EQ(fake_.submissions(), 1);
+  finish_run(id, 1);
+  fake_.set_state(*slurm_id(id), "COMPLETED");
+  ASSERT_TRUE(wait_until([&] { return queue_.find(id)->state == JobState::succeeded; }));
+  EXPECT_EQ(fake_.sbatch_calls().size(), 3u);
+}
+
+TEST_F(SlurmExecutorStates, AnSbatchThatFailedAfterSlurmTookTheJobIsFoundByNameNotSubmittedAgain) {
+  fake_.take_the_next_job_but_fail_sbatch();
+  const auto id = queue_.submit(kSlurmCase, std::nullopt);
+  auto slurm = executor();
+  ASSERT_TRUE(wait_until([&] { return slurm_id(id).has_value(); }));
+  EXPECT_EQ(slurm_id(id), 1);
+  std::this_thread::sleep_for(10 * kPoll);
+  EXPECT_EQ(fake_.sbatch_calls().size(), 1u) << "submitted again although Slurm had the job";
+  EXPECT_EQ(fake_.submissions(), 1);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 # Slurm tests. Nothing under /etc is touched: every Slurm command finds the generated slurm.conf
 # through SLURM_CONF, and munge runs with its own key, socket and files in the folder.
 #   slurm_start FOLDER   starts the three daemons, waits (bounded) until the node is idle
+#   slurm_drain          cancels every batch job of this Slurm, waits (bounded) until none runs
 #   slurm_stop           stops them (safe to call twice, and from a trap)
 
 slurm_pids=()
@@ -80,6 +81,17 @@ CONF
   done
   echo "the node did not become idle (state '$state'; logs in $root/log)" >&2
   return 1
+}
+
+slurm_drain() {
+  [[ -n ${SLURM_CONF:-} ]] || return 0
+  scancel --user="$(id -un)" 2>/dev/null || true
+  # Bounded: until no batch job of this Slurm runs (their slurmstepd ended) or 20 s passed.
+  local i
+  for ((i = 0; i < 40; i++)); do
+    [[ -z $(squeue --noheader --states=running,completing 2>/dev/null) ]] && break
+    sleep 0.5
+  done
 }
 
 slurm_stop() {

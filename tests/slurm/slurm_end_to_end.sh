@@ -16,14 +16,7 @@ cleanup() {
   if [[ -n $driver ]]; then kill -TERM "$driver" 2>/dev/null || true; wait "$driver" 2>/dev/null || true; fi
   # The driver writes liqdemd's pid here while one runs; a driver killed by ctest leaves it.
   if [[ -s $root/liqdemd.pid ]]; then kill -KILL "$(cat "$root/liqdemd.pid")" 2>/dev/null || true; fi
-  if [[ -n ${SLURM_CONF:-} ]]; then
-    scancel --user="$(id -un)" 2>/dev/null || true
-    # Bounded: until no batch job of this Slurm runs (their slurmstepd ended) or 20 s passed.
-    for ((i = 0; i < 40; i++)); do
-      [[ -z $(squeue --noheader --states=running,completing 2>/dev/null) ]] && break
-      sleep 0.5
-    done
-  fi
+  slurm_drain
   slurm_stop
   if [[ $status -eq 0 ]]; then rm -rf "$root"; else echo "kept $root (logs in $root/slurm/log, $root/*.log)" >&2; fi
   exit $status

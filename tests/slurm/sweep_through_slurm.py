@@ -7,7 +7,8 @@ reference, then through the daemon in Slurm mode, with a long job beside it that
 while it runs in Slurm, the daemon SIGKILLed mid-sweep and started again, and a running child
 requeued by Slurm. Checked: the sweep
 succeeds, every job has exactly one attempt and exactly one Slurm job (none submitted twice),
-the cancelled job ends cancelled in the queue and in Slurm, a child requeued by Slurm mid-run
+the long job's progress, stage and ETA reach the queue while it runs in Slurm, the cancelled
+job ends cancelled in the queue and in Slurm, a child requeued by Slurm mid-run
 (scontrol requeue) stays one attempt, and the table equals the local one.
 
 --load SWEEP: instead, that sweep (bench/sweep_load.json) through the Slurm executor, all
@@ -186,6 +187,13 @@ def end_to_end(args):
     # cancelled in the queue.
     wait_for("the long job to run in Slurm",
              lambda: any(state == "RUNNING" for _, state in slurm_jobs_of(long_job)), 240)
+    # Its progress comes from the batch folder (liqdem run --progress-file) while it runs.
+    def long_job_progress():
+        job = daemon.api(f"/v1/jobs/{long_job}")
+        return job if job["progress"] > 0 and job["eta_seconds"] is not None and job["stage"] else None
+    running_long = wait_for("the long job's progress and ETA from its batch job", long_job_progress, 120)
+    print(f"the long job in Slurm: progress {running_long['progress']:.3f}, stage {running_long['stage']}, "
+          f"ETA {running_long['eta_seconds']:.0f} s")
     daemon.api(f"/v1/jobs/{long_job}/cancel", {})
     wait_for("the long job to end cancelled",
              lambda: daemon.api(f"/v1/jobs/{long_job}")["state"] == "cancelled", 60)
