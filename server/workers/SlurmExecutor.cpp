@@ -337,7 +337,7 @@ void SlurmExecutor::backed_off(JobId id, const std::string& error) {
   pause = std::min<SteadyClock::duration>(pause, kLongestSubmitPause);
   retry.next_try = now + pause;
   char text[120];
-  std::snprintf(text, sizeof text, "not submitted (sbatch failure %d of %d; tried again in %.1f s): ",
+  std::snprintf(text, sizeof text, "not submitted (sbatch failure %d of %d; tried again in %.3g s): ",
                 retry.failures, tries, std::chrono::duration<double>(pause).count());
   log_event("job " + id_text + ": " + text + error);
 }

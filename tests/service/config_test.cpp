@@ -109,6 +109,10 @@ TEST(DaemonConfig, SlurmExecutorSettings) {
   EXPECT_EQ(refusal({"--workers", "5000"}), "workers must be 1..256, got 5000");
   EXPECT_EQ(refusal({"--executor", "slurm", "--slurm-cpus-per-job", "0"}),
             "slurm-cpus-per-job must be 1..4096, got 0");
+  EXPECT_EQ(parse({"--slurm-submit-tries", "3"}).slurm_submit_tries, 3);
+  EXPECT_EQ(parse({}).slurm_submit_tries, 8);
+  EXPECT_EQ(refusal({"--executor", "slurm", "--slurm-submit-tries", "0"}),
+            "slurm-submit-tries must be 1..100, got 0");
 }
 
 TEST(DaemonConfig, LoopbackAddresses) {

@@ -2,7 +2,8 @@
 // time limit, reading sbatch's and squeue's answers, the queue's record of Slurm jobs (schema 4),
 // the in-process executor's refusal to take over jobs that run in Slurm, and the executor's state
 // mapping against stand-in Slurm commands whose job states the test sets (completion, a node
-// failure, cancel, re-attaching by name). The executor against a real one-node Slurm is
+// failure, cancel, re-attaching by name, a batch job's progress file, sbatch failing and its
+// back-off). The executor against a real one-node Slurm is
 // tests/slurm/slurm_end_to_end.sh.
 #include <cstdlib>
 #include <fstream>
@@ -165,7 +166,7 @@ class FakeSlurm {
  public:
   explicit FakeSlurm(const std::filesystem::path& folder) : folder_(folder) {
     std::filesystem::create_directories(folder_);
-    write("sbatch", R"(#!/bin/sh
+    write("sbatch", R"sh(#!/bin/sh
 for arg; do case $arg in --test-only) exit 0 ;; --job-name=*) name=${arg#--job-name=} ;; esac; done
 date +%s.%N >> "$FAKE_SLURM/sbatch_calls"
 failures=$(cat "$FAKE_SLURM/sbatch_failures" 2>/dev/null || echo 0)
@@ -183,7 +184,7 @@ if [ -e "$FAKE_SLURM/reaches_slurm" ]; then
   exit 1
 fi
 echo $n
-)");
+)sh");
     write("squeue", "#!/bin/sh\ncat \"$FAKE_SLURM/jobs\" 2>/dev/null; exit 0\n");
     write("sacct", "#!/bin/sh\necho 'Slurm accounting storage is disabled' >&2; exit 1\n");
     write("scancel", R"(#!/bin/sh
