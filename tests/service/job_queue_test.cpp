@@ -50,7 +50,7 @@ TEST(JobQueue, JobGoesFromQueuedToRunningToSucceeded) {
   EXPECT_EQ(job.stage, "packing");
   EXPECT_EQ(job.eta_seconds, 7.0);
 
-  queue.finish_succeeded(id, RunSummary{1.5, 100, 2000.0, true}, RunProgress{});
+  queue.finish_succeeded(id, RunSummary{1.5, 100, 2000.0, true, {}}, RunProgress{});
   job = *queue.find(id);
   EXPECT_EQ(job.state, JobState::succeeded);
   EXPECT_EQ(job.progress, 1.0);
