@@ -1,7 +1,9 @@
 #include "core/water/PoreWaterGrid.hpp"
 
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -34,19 +36,23 @@ void WaterParameters::validate() const {
 }
 
 // Backward Euler on the free cells: (D + dt K) P(t) = D P(t-1) + (PV(t-1) - PV(t)) + dt (Q + K_b P_b),
-// D = PV(t-1)/Ew. The sparsity pattern is analysed once per topology; the numeric factorisation
-// is redone only when dt, k or any PV(t-1) changed.
+// D = PV(t-1)/Ew. The pattern is fixed per topology, so it is ordered (AMD), laid out and analysed
+// once: each step writes the values into their slots of the ordered upper triangle and
+// refactorises numerically, only when dt, k or any PV(t-1) changed. The values and their sums are
+// those the triplet assembly and Eigen's own ordering gave, so the same bits.
 struct PoreWaterGrid::ImplicitSolver {
   std::vector<std::ptrdiff_t> unknown;  // cell -> row, -1 for a prescribed cell
   std::vector<std::size_t> cell_of_row;
-  Eigen::SparseMatrix<double> matrix;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
-  bool pattern_analysed = false;
+  std::vector<int> ordered;                   // row -> its row in the ordered matrix
+  Eigen::SparseMatrix<double> matrix;         // upper triangle of the ordered matrix
+  std::vector<std::ptrdiff_t> diagonal_slot;  // row -> its diagonal in matrix's values
+  std::vector<std::ptrdiff_t> face_slot;      // faces_ entry -> its off-diagonal, -1 if a side is prescribed
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt;
   bool factorised = false;
   double factor_dt = 0.0;
   std::vector<double> factor_conductance, factor_drained;
   std::vector<double> factor_storage;
-  Eigen::VectorXd rhs, solution;
+  Eigen::VectorXd rhs, solution;  // in the ordered rows
 };
 
 PoreWaterGrid::PoreWaterGrid(const Domain& domain, double cell_size, const WaterParameters& parameters,
@@ -415,50 +421,89 @@ void PoreWaterGrid::explicit_step(const std::vector<double>& old_pore, double dt
   }
 }
 
-void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt) {
+std::unique_ptr<PoreWaterGrid::ImplicitSolver> PoreWaterGrid::make_implicit_solver() const {
+  auto s = std::make_unique<ImplicitSolver>();
   const std::size_t n = grid_.cell_count();
-  const double Ew = params_.bulk_modulus;
-  if (!solver_) {
-    solver_ = std::make_unique<ImplicitSolver>();
-    solver_->unknown.assign(n, -1);
-    for (std::size_t a = 0; a < n; ++a)
-      if (!prescribed_[a]) {
-        solver_->unknown[a] = static_cast<std::ptrdiff_t>(solver_->cell_of_row.size());
-        solver_->cell_of_row.push_back(a);
-      }
+  s->unknown.assign(n, -1);
+  for (std::size_t a = 0; a < n; ++a)
+    if (!prescribed_[a]) {
+      s->unknown[a] = static_cast<std::ptrdiff_t>(s->cell_of_row.size());
+      s->cell_of_row.push_back(a);
+    }
+  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(s->cell_of_row.size());
+  if (rows == 0) return s;
+  // The pattern, ordered as SimplicialLDLT orders it (AMD on the full symmetric pattern).
+  std::vector<Eigen::Triplet<double>> entries;
+  for (std::ptrdiff_t r = 0; r < rows; ++r) entries.emplace_back(r, r, 1.0);
+  for (const Face& f : faces_) {
+    const std::ptrdiff_t ra = s->unknown[f.a], rb = s->unknown[f.b];
+    if (ra >= 0 && rb >= 0) {
+      entries.emplace_back(ra, rb, 1.0);
+      entries.emplace_back(rb, ra, 1.0);
+    }
   }
+  Eigen::SparseMatrix<double> pattern(rows, rows);
+  pattern.setFromTriplets(entries.begin(), entries.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
+  Eigen::AMDOrdering<int>()(pattern, inverse);
+  const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order = inverse.inverse();
+  s->ordered.assign(order.indices().data(), order.indices().data() + rows);
+  // Its upper triangle, the values written by each assembly.
+  entries.clear();
+  for (std::ptrdiff_t r = 0; r < rows; ++r) entries.emplace_back(s->ordered[r], s->ordered[r], 0.0);
+  for (const Face& f : faces_) {
+    const std::ptrdiff_t ra = s->unknown[f.a], rb = s->unknown[f.b];
+    if (ra >= 0 && rb >= 0)
+      entries.emplace_back(std::min(s->ordered[ra], s->ordered[rb]), std::max(s->ordered[ra], s->ordered[rb]), 0.0);
+  }
+  s->matrix.resize(rows, rows);
+  s->matrix.setFromTriplets(entries.begin(), entries.end());
+  s->matrix.makeCompressed();
+  const auto slot = [&](int row, int col) {
+    const int* inner = s->matrix.innerIndexPtr();
+    const int begin = s->matrix.outerIndexPtr()[col], end = s->matrix.outerIndexPtr()[col + 1];
+    return static_cast<std::ptrdiff_t>(std::find(inner + begin, inner + end, row) - inner);
+  };
+  s->diagonal_slot.resize(static_cast<std::size_t>(rows));
+  for (std::ptrdiff_t r = 0; r < rows; ++r) s->diagonal_slot[r] = slot(s->ordered[r], s->ordered[r]);
+  s->face_slot.assign(faces_.size(), -1);
+  for (std::size_t e = 0; e < faces_.size(); ++e) {
+    const std::ptrdiff_t ra = s->unknown[faces_[e].a], rb = s->unknown[faces_[e].b];
+    if (ra >= 0 && rb >= 0)
+      s->face_slot[e] = slot(std::min(s->ordered[ra], s->ordered[rb]), std::max(s->ordered[ra], s->ordered[rb]));
+  }
+  s->ldlt.analyzePattern(s->matrix);
+  return s;
+}
+
+void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt) {
+  const double Ew = params_.bulk_modulus;
+  if (!solver_) solver_ = make_implicit_solver();
   ImplicitSolver& s = *solver_;
   const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(s.cell_of_row.size());
   if (rows == 0) return;
 
-  std::vector<double> storage(static_cast<std::size_t>(rows));
+  std::vector<double>& storage = storage_;
+  storage.resize(static_cast<std::size_t>(rows));
   for (std::ptrdiff_t r = 0; r < rows; ++r) storage[r] = old_pore[s.cell_of_row[r]] / Ew;
   const bool same = s.factorised && s.factor_dt == dt && s.factor_conductance == face_conductance_ &&
                     s.factor_drained == drained_conductance_ && s.factor_storage == storage;
   if (!same) {
-    std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(static_cast<std::size_t>(rows) + 4 * faces_.size() + drained_faces_.size());
-    for (std::ptrdiff_t r = 0; r < rows; ++r) entries.emplace_back(r, r, storage[r]);
+    // The sums in the order the triplets were summed: storage, the faces, the drained faces.
+    double* value = s.matrix.valuePtr();
+    std::fill(value, value + s.matrix.nonZeros(), 0.0);
+    for (std::ptrdiff_t r = 0; r < rows; ++r) value[s.diagonal_slot[r]] = storage[r];
     for (std::size_t e = 0; e < faces_.size(); ++e) {
       const Face& f = faces_[e];
       const double T = face_conductance_[e];
       const std::ptrdiff_t ra = s.unknown[f.a], rb = s.unknown[f.b];
-      if (ra >= 0) entries.emplace_back(ra, ra, dt * T);
-      if (rb >= 0) entries.emplace_back(rb, rb, dt * T);
-      if (ra >= 0 && rb >= 0) {
-        entries.emplace_back(ra, rb, -dt * T);
-        entries.emplace_back(rb, ra, -dt * T);
-      }
+      if (ra >= 0) value[s.diagonal_slot[ra]] += dt * T;
+      if (rb >= 0) value[s.diagonal_slot[rb]] += dt * T;
+      if (s.face_slot[e] >= 0) value[s.face_slot[e]] += -dt * T;
     }
     for (std::size_t e = 0; e < drained_faces_.size(); ++e) {
       const std::ptrdiff_t r = s.unknown[drained_faces_[e].cell];
-      if (r >= 0) entries.emplace_back(r, r, dt * drained_conductance_[e]);
-    }
-    s.matrix.resize(rows, rows);
-    s.matrix.setFromTriplets(entries.begin(), entries.end());
-    if (!s.pattern_analysed) {
-      s.ldlt.analyzePattern(s.matrix);
-      s.pattern_analysed = true;
+      if (r >= 0) value[s.diagonal_slot[r]] += dt * drained_conductance_[e];
     }
     s.ldlt.factorize(s.matrix);
     if (s.ldlt.info() != Eigen::Success)
@@ -467,28 +512,29 @@ void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt
     s.factor_dt = dt;
     s.factor_conductance = face_conductance_;
     s.factor_drained = drained_conductance_;
-    s.factor_storage = std::move(storage);
+    s.factor_storage.swap(storage);
   }
 
   s.rhs.resize(rows);
   for (std::ptrdiff_t r = 0; r < rows; ++r) {
     const std::size_t a = s.cell_of_row[r];
-    s.rhs[r] = s.factor_storage[r] * pressure_[a] + (old_pore[a] - pore_[a]) + dt * inflow_[a] + carried_[a];
+    s.rhs[s.ordered[r]] = s.factor_storage[r] * pressure_[a] + (old_pore[a] - pore_[a]) + dt * inflow_[a] + carried_[a];
   }
   for (std::size_t e = 0; e < faces_.size(); ++e) {
     const Face& f = faces_[e];
     const std::ptrdiff_t ra = s.unknown[f.a], rb = s.unknown[f.b];
-    if (ra >= 0 && rb < 0) s.rhs[ra] += dt * face_conductance_[e] * pressure_[f.b];
-    if (rb >= 0 && ra < 0) s.rhs[rb] += dt * face_conductance_[e] * pressure_[f.a];
+    if (ra >= 0 && rb < 0) s.rhs[s.ordered[ra]] += dt * face_conductance_[e] * pressure_[f.b];
+    if (rb >= 0 && ra < 0) s.rhs[s.ordered[rb]] += dt * face_conductance_[e] * pressure_[f.a];
   }
   s.solution = s.ldlt.solve(s.rhs);
 
   // Volume balance from the new pressures, independently of the solve.
   for (std::ptrdiff_t r = 0; r < rows; ++r) {
     const std::size_t a = s.cell_of_row[r];
-    balance_.stored += s.factor_storage[r] * (s.solution[r] - pressure_[a]) + (pore_[a] - old_pore[a]);
+    const double p = s.solution[s.ordered[r]];
+    balance_.stored += s.factor_storage[r] * (p - pressure_[a]) + (pore_[a] - old_pore[a]);
     balance_.injected += dt * inflow_[a];
-    pressure_[a] = s.solution[r];
+    pressure_[a] = p;
   }
   for (std::size_t e = 0; e < faces_.size(); ++e) {
     const Face& f = faces_[e];

@@ -193,6 +193,7 @@ class PoreWaterGrid {
   void compute_carried_water(double dt);
   void explicit_step(const std::vector<double>& old_pore, double dt);
   void implicit_step(const std::vector<double>& old_pore, double dt);
+  std::unique_ptr<ImplicitSolver> make_implicit_solver() const;  // for the current faces and prescribed cells
   // Per-cell k from the current porosities and the faces' conductances from them.
   void update_conductances();
   double stable_step_for(const std::vector<double>& pore) const;
@@ -228,6 +229,7 @@ class PoreWaterGrid {
   // the two cells' k (two half-cells in series), and of each drained face, 2 k h / gamma_w.
   std::vector<double> face_conductance_, drained_conductance_;
   std::unique_ptr<ImplicitSolver> solver_;
+  std::vector<double> storage_;            // scratch for the implicit update: PV(t-1) / Ew per row
   WaterVolumeBalance balance_;
 };
 

@@ -3,10 +3,11 @@
 #include <cmath>
 #include <utility>
 
+#include "core/water/Arctangent.hpp"
 #include "core/water/WaterGeometrySweep.hpp"
 
 namespace liqdem {
-namespace {
+namespace detail {
 
 // Area of the disc inside {u >= a, v >= b} for 0 <= a, b: the quarter disc less the two strips,
 // 1/2 rho^2 (acos(b/rho) - asin(a/rho)) - 1/2 (a sqrt(rho^2 - a^2) + b sqrt(rho^2 - b^2)) + a b,
@@ -14,10 +15,10 @@ namespace {
 double disc_corner_area(double rho, double a, double b) {
   if (a * a + b * b >= rho * rho) return 0.0;
   const double qa = std::sqrt(rho * rho - a * a), qb = std::sqrt(rho * rho - b * b);
-  return 0.5 * rho * rho * std::atan2(qa * qb - a * b, b * qa + a * qb) - 0.5 * (a * qa + b * qb) + a * b;
+  return 0.5 * rho * rho * arctangent(qa * qb - a * b, b * qa + a * qb) - 0.5 * (a * qa + b * qb) + a * b;
 }
 
-}  // namespace
+}  // namespace detail
 
 double disc_quadrant_area(double rho, double a, double b) {
   if (a >= rho || b >= rho) return 0.0;
@@ -27,7 +28,7 @@ double disc_quadrant_area(double rho, double a, double b) {
   double factor = 1.0;
   if (a <= -rho) { a = 0.0; factor *= 2.0; }
   if (b <= -rho) { b = 0.0; factor *= 2.0; }
-  return factor * disc_corner_area(rho, a, b);
+  return factor * detail::disc_corner_area(rho, a, b);
 }
 
 void accumulate_solid_face_flux(const CellGrid& grid, const ParticleArrays& particles, double dt, SolidFaceFlux& flux,

@@ -13,6 +13,11 @@ namespace liqdem {
 // be infinite, one <= -rho does not cut.
 double disc_quadrant_area(double rho, double a, double b);
 
+namespace detail {
+// The same for 0 <= a, b (a corner of the disc; 0 where nothing of it lies beyond both lines).
+double disc_corner_area(double rho, double a, double b);
+}  // namespace detail
+
 // Calls section(axis, cell, area) for every face square the sphere's section crosses: the face
 // lies on the low side of `cell` along `axis` (flat index; for the grid's high boundary plane,
 // `cell` is the last cell and high_boundary is true), area its part of the sphere's section.

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <type_traits>
 
+#include "core/water/Arctangent.hpp"
 #include "core/water/SolidVolumeInCell.hpp"
 
 namespace liqdem {
@@ -31,16 +32,32 @@ void for_each_face_section(const CellGrid& grid, const Vec3& centre, double r, S
     int hi2 = detail::floor_to_int((centre[e2] + rho - grid.lo[e2]) * grid.inv_h);
     // Most discs lie inside one square: their whole area, no quadrant terms. Most others are
     // cut by one line: the segment beyond it, rho^2 acos(s / rho) - s sqrt(rho^2 - s^2), s = |t|.
+    // Most of the rest by one line each way: with Q the part beyond both, the four squares
+    // take A - S1 - S2 + Q, S1 - Q, S2 - Q and Q (S the segments beyond each line).
     const bool one_square = lo1 == hi1 && lo2 == hi2;
     const bool one_line = (hi1 - lo1) + (hi2 - lo2) == 1;
-    const int line_axis = hi1 > lo1 ? e1 : e2, line = hi1 > lo1 ? hi1 : hi2;
-    double above_line = 0.0;  // the disc's area on the high side of that line
-    if (one_line) {
-      const double s = grid.lo[line_axis] + line * grid.h - centre[line_axis];
+    const bool two_lines = hi1 - lo1 == 1 && hi2 - lo2 == 1;
+    const double disc = std::numbers::pi * rho2;
+    // The disc's area on the high side of the line at offset s from its centre.
+    const auto beyond_line = [&](double s) {
       const double a = std::abs(s), q = std::sqrt(std::max(0.0, rho2 - a * a));
-      const double beyond = rho2 * std::atan2(q, a) - a * q;
-      above_line = s >= 0.0 ? beyond : std::numbers::pi * rho2 - beyond;
+      const double beyond = rho2 * arctangent(q, a) - a * q;
+      return s >= 0.0 ? beyond : disc - beyond;
+    };
+    const int line_axis = hi1 > lo1 ? e1 : e2, line = hi1 > lo1 ? hi1 : hi2;
+    double above_line = 0.0;   // one line: the disc's area on its high side
+    double above[2] = {0, 0};  // two lines: beyond each, and beyond both
+    double both = 0.0;
+    if (one_line) above_line = beyond_line(grid.lo[line_axis] + line * grid.h - centre[line_axis]);
+    if (two_lines) {
+      const double s = grid.lo[e1] + hi1 * grid.h - centre[e1], t = grid.lo[e2] + hi2 * grid.h - centre[e2];
+      above[0] = beyond_line(s);
+      above[1] = beyond_line(t);
+      const double corner = detail::disc_corner_area(rho, std::abs(s), std::abs(t));
+      both = s >= 0.0 ? (t >= 0.0 ? corner : above[0] - corner)
+                      : (t >= 0.0 ? above[1] - corner : above[0] + above[1] - disc + corner);
     }
+    const int line1 = hi1, line2 = hi2;  // before clamping: the squares' high indices
     wrap_or_clamp(e1, lo1, hi1);
     wrap_or_clamp(e2, lo2, hi2);
     const bool high_boundary = !grid.is_periodic(d) && m == grid.n[d];
@@ -48,10 +65,13 @@ void for_each_face_section(const CellGrid& grid, const Vec3& centre, double r, S
     ijk[d] = grid.is_periodic(d) ? detail::wrap_index(m, grid.n[d]) : (high_boundary ? m - 1 : m);
     for (int j = lo2; j <= hi2; ++j)
       for (int i = lo1; i <= hi1; ++i) {
-        double area = std::numbers::pi * rho2;
+        double area = disc;
         if (one_line) {
           const bool high_side = (line_axis == e1 ? i : j) == line;
           area = high_side ? above_line : area - above_line;
+        } else if (two_lines) {
+          const bool high1 = i == line1, high2 = j == line2;
+          area = high1 ? (high2 ? both : above[0] - both) : (high2 ? above[1] - both : disc - above[0] - above[1] + both);
         } else if (!one_square) {
           const double a0 = grid.lo[e1] + i * grid.h - centre[e1], a1 = a0 + grid.h;
           const double b0 = grid.lo[e2] + j * grid.h - centre[e2], b1 = b0 + grid.h;

@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "core/water/Arctangent.hpp"
 #include "core/water/WaterGeometrySweep.hpp"
 
 namespace liqdem {
@@ -22,15 +23,15 @@ double sphere_corner_volume(double r, double a, double b, double c) {
   const double top = std::sqrt(top2);
   const double qa = std::sqrt(r2 - a * a - c * c), qb = std::sqrt(r2 - b * b - c * c);
   // atan2(top, b) - atan2(c, q_a), and the same with a and b swapped.
-  const double za = std::atan2(top * qa - b * c, b * qa + top * c);
-  const double zb = std::atan2(top * qb - a * c, a * qb + top * c);
+  const double za = arctangent(top * qa - b * c, b * qa + top * c);
+  const double zb = arctangent(top * qb - a * c, a * qb + top * c);
   // atan2(r top, a b) - atan2(a c, r q_a) - atan2(b c, r q_b).
   const double x = r2 * qa * qb - a * b * c * c, y = r * c * (a * qb + b * qa);
-  const double corner = std::atan2(r * top * x - a * b * y, a * b * x + r * top * y);
+  const double corner = arctangent(r * top * x - a * b * y, a * b * x + r * top * y);
   double v = r2 * r / 3.0 * corner - a * (3.0 * r2 - a * a) / 6.0 * za - b * (3.0 * r2 - b * b) / 6.0 * zb +
              a * b * (top / 3.0 - c) + c * (a * qa + b * qb) / 3.0;
   if (c > 0.0)  // (r^2 c - c^3/3)/2 (atan2(a, q_a) + atan2(b, q_b) - pi/2)
-    v += 0.5 * (r2 * c - c * c * c / 3.0) * std::atan2(a * b - qa * qb, a * qb + b * qa);
+    v += 0.5 * (r2 * c - c * c * c / 3.0) * arctangent(a * b - qa * qb, a * qb + b * qa);
   return v;
 }
 

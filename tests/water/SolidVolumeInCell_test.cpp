@@ -1,4 +1,5 @@
 #include "core/water/SolidVolumeInCell.hpp"
+#include "core/water/Arctangent.hpp"
 #include "core/water/SolidFaceFlux.hpp"
 
 #include <gtest/gtest.h>
@@ -6,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -310,6 +313,71 @@ TEST(CellShares, ThreadsGiveTheSameBits) {
   accumulate_solid_face_flux(g, p, 1e-3, flux3, 3);
   EXPECT_EQ(flux1.low_area, flux3.low_area);
   EXPECT_EQ(flux1.low_flux, flux3.low_flux);
+}
+
+TEST(Arctangent, IsWithinTwoUlpsOfTheLibraryAtan2InEveryQuadrant) {
+  // The closed forms' tolerance (1e-13 of V) leaves room for far more; 2 ulps is what the
+  // rational form with its octant folds gives (measured over 2e7 pairs: 99.999 % within 1).
+  const auto ulps = [](double a, double b) {
+    std::int64_t x, y;
+    std::memcpy(&x, &a, sizeof x);
+    std::memcpy(&y, &b, sizeof y);
+    if ((x < 0) != (y < 0)) return a == b ? std::int64_t{0} : std::int64_t{1} << 62;
+    return x > y ? x - y : y - x;
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::int64_t worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double y = u(rng) * (i % 3 == 0 ? 1e-7 : 1.0), x = u(rng) * (i % 5 == 0 ? 1e-9 : 1.0);
+    worst = std::max(worst, ulps(arctangent(y, x), std::atan2(y, x)));
+  }
+  EXPECT_LE(worst, 2);
+  for (const double y : {0.0, -0.0, 1.0, -1.0})
+    for (const double x : {0.0, -0.0, 1.0, -1.0}) EXPECT_EQ(arctangent(y, x), std::atan2(y, x)) << y << " " << x;
+}
+
+TEST(FaceSections, EachSquaresSectionIsTheDiscQuadrantSum) {
+  // A sphere's section on each face square, whichever shortcut took it (inside one square, cut
+  // by one line, by one line each way), against inclusion-exclusion of four disc quadrants; and
+  // a plane's squares add up to the whole disc. Tolerance as the volumes': a few ulps of r^2.
+  const CellGrid g = unit_grid(true);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> x(0.0, 4.0), yz(0.5, 2.5), r(0.1, 0.49);
+  int two_lines = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const Vec3 c(x(rng), yz(rng), yz(rng));
+    const double radius = r(rng);
+    std::array<double, 3 * 5> plane_sum{};  // per axis, per plane index 0..4
+    std::array<int, 3 * 5> squares{};
+    for_each_face_section(g, c, radius, [&](int axis, std::size_t cell, bool high_boundary, double area) {
+      ASSERT_FALSE(high_boundary);
+      const auto ijk = g.ijk(cell);
+      const int e1 = axis == 2 ? 0 : axis + 1, e2 = axis == 0 ? 2 : axis - 1;
+      double t = g.lo[axis] + ijk[axis] * g.h - c[axis];
+      if (axis == 0) t -= 4.0 * std::round(t / 4.0);  // the periodic image nearest the centre
+      // The square's low edges, of the periodic image that overlaps the disc.
+      double a0 = g.lo[e1] + ijk[e1] * g.h - c[e1], b0 = g.lo[e2] + ijk[e2] * g.h - c[e2];
+      if (e1 == 0) a0 -= 4.0 * std::round((a0 + 0.5) / 4.0);
+      if (e2 == 0) b0 -= 4.0 * std::round((b0 + 0.5) / 4.0);
+      const double rho = std::sqrt(radius * radius - t * t);
+      const double expected = disc_quadrant_area(rho, a0, b0) - disc_quadrant_area(rho, a0 + 1, b0) -
+                              disc_quadrant_area(rho, a0, b0 + 1) + disc_quadrant_area(rho, a0 + 1, b0 + 1);
+      EXPECT_NEAR(area, expected, kClosedFormTol * radius * radius) << c.transpose() << " r " << radius << " axis " << axis;
+      plane_sum[static_cast<std::size_t>(5 * axis + ijk[axis])] += area;
+      ++squares[static_cast<std::size_t>(5 * axis + ijk[axis])];
+    });
+    for (int axis = 0; axis < 3; ++axis)
+      for (int m = 0; m < 5; ++m) {
+        const double sum = plane_sum[static_cast<std::size_t>(5 * axis + m)];
+        if (sum == 0.0) continue;
+        double t = g.lo[axis] + m * g.h - c[axis];
+        if (axis == 0) t -= 4.0 * std::round(t / 4.0);
+        EXPECT_NEAR(sum, pi * (radius * radius - t * t), kClosedFormTol * radius * radius);
+        two_lines += squares[static_cast<std::size_t>(5 * axis + m)] == 4;
+      }
+  }
+  EXPECT_GT(two_lines, 100);  // discs cut by one line each way are well represented
 }
 
 TEST(CellShares, PartOutsideANonPeriodicFaceIsDropped) {
