@@ -558,20 +558,14 @@ void PoreWaterGrid::face_pressure_gradients(std::vector<Vec3>& low, std::vector<
     const double ka = cell_k_[a], kb = cell_k_[b];
     return ka == kb || ka + kb == 0.0 ? 1.0 : 2.0 * kb / (ka + kb);
   };
-  for (std::size_t a = 0; a < n; ++a) {
-    const auto c = grid_.ijk(a);
-    for (int d = 0; d < 3; ++d) {
-      std::size_t b;
-      if (has_neighbour(a, d, -1, b)) {
-        if (!is_sealed(a, d, -1)) low[a][d] = (pressure_[a] - pressure_[b]) / h * own_half(a, b);
-      } else if (c[d] == 0 && drained_[2 * d])
-        low[a][d] = pressure_[a] / (0.5 * h);
-      if (has_neighbour(a, d, +1, b)) {
-        if (!is_sealed(a, d, +1)) high[a][d] = (pressure_[b] - pressure_[a]) / h * own_half(a, b);
-      } else if (c[d] == grid_.n[d] - 1 && drained_[2 * d + 1])
-        high[a][d] = -pressure_[a] / (0.5 * h);
-    }
+  // From the face lists: the conducting faces (sealed ones give no gradient) and the drained ones.
+  for (const Face& f : faces_) {
+    const double step = (pressure_[f.b] - pressure_[f.a]) / h;
+    high[f.a][f.axis] = step * own_half(f.a, f.b);
+    low[f.b][f.axis] = step * own_half(f.b, f.a);
   }
+  for (const DrainedFace& f : drained_faces_)
+    (f.side < 0 ? low : high)[f.cell][f.axis] = -f.side * pressure_[f.cell] / (0.5 * h);
 }
 
 }  // namespace liqdem
