@@ -50,11 +50,9 @@ add_subdirectory(bench)
 if(LIQDEM_FUZZ)
   add_subdirectory(fuzz)
 else()
-  # A few seconds of the case and HTTP fuzz targets (and their saved crash inputs) in the default
-  # suite, from a fixed seed; it builds them with clang-14 in build-fuzz/ (the script's folder,
-  # shared with its other runs) first, and skips only if clang-14 is absent. The HDF5 reader's
-  # target is left out until libhdf5's own out-of-memory on a damaged file is bounded
-  # (docs/fuzzing.md).
-  add_test(NAME fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --time 5 --seed 1 --only case,sweep,http)
+  # A few seconds of each fuzz target (and its saved crash inputs) in the default suite, from a
+  # fixed seed; it builds them with clang-14 in build-fuzz/ (the script's folder, shared with its
+  # other runs) first, and skips only if clang-14 is absent (docs/fuzzing.md).
+  add_test(NAME fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --time 5 --seed 1 --only case,sweep,http,result)
   set_tests_properties(fuzz_short PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77 TIMEOUT 1800)
 endif()

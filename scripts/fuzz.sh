@@ -4,7 +4,8 @@
 # (fuzz/regressions/<target>/), then fuzzes each target for the given time and prints, per
 # target, executions, executions per second and coverage (libFuzzer's cov: edges, ft: features).
 #   scripts/fuzz.sh [--time SECONDS] [--runs N] [--seed S] [--only TARGET[,TARGET...]] [--build-dir DIR]
-# --time is per target (default 60); --runs stops a target after N executions instead; --seed
+# --time is per target (default 60 without --runs); --runs stops a target after N executions, or
+# at --time if that is given too and comes first; --seed
 # fixes libFuzzer's random seed, so a run from the same corpus mutates the same way (the test
 # suite's short run uses it: it checks the targets still run clean, and finds nothing by chance).
 # The corpus grows in DIR/corpus/<target> across runs; seeds come from examples/ and tests/.
@@ -12,7 +13,7 @@
 # skip, for ctest) when clang-14 is not installed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=60
+seconds=""
 runs=""
 seed=""
 only=""
@@ -102,6 +103,11 @@ http_seed openapi GET /v1/openapi.json
 
 # Leaks inside libhdf5 on damaged files are the library's (fuzz/lsan.supp says which).
 export LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0
+# A malloc() of a size no allocator can give (over AddressSanitizer's 1 TiB) returns NULL, as
+# glibc's does, instead of aborting: C code (libhdf5, SQLite) checks it and fails the call. C++
+# new still aborts, and any single allocation over -rss_limit_mb (2 GB) that does succeed is still
+# a crash (libFuzzer's malloc limit), as is a resident size over it (docs/fuzzing.md).
+export ASAN_OPTIONS=allocator_may_return_null=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}
 status=0
 summary=()
 for target in "${targets[@]}"; do
@@ -115,12 +121,15 @@ for target in "${targets[@]}"; do
     "$binary" "${regressions[@]}" >"$build/$target-regressions.log" 2>&1 \
       || { tail -40 "$build/$target-regressions.log"; status=1; continue; }
   fi
-  limit=(-max_total_time="$seconds")
-  [[ -n $runs ]] && limit=(-runs="$runs")
+  limit=()
+  [[ -n $runs ]] && limit+=(-runs="$runs")
+  [[ -n $seconds || -z $runs ]] && limit+=(-max_total_time="${seconds:-60}")
   [[ -n $seed ]] && limit+=(-seed="$seed")
-  echo "fuzz: $target: ${runs:+$runs runs}${runs:-$seconds s}"
+  echo "fuzz: $target: ${limit[*]}"
   log=$build/$target.log
-  if ! nice -n 10 "$binary" "${limit[@]}" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
+  # -timeout is wall-clock: on the shared machine, under nice, 10 s fired on inputs that run in
+  # 20-50 ms when the process was not scheduled; 60 s still catches a hang (a loop in libhdf5).
+  if ! nice -n 10 "$binary" "${limit[@]}" -print_final_stats=1 -timeout=60 -rss_limit_mb=2048 \
       -artifact_prefix="$crashes/" "$corpus" "$seeds/$target" >"$log" 2>&1; then
     echo "fuzz: $target: FAILED, input saved in $crashes/:"
     grep -m1 -A30 -E "ERROR: |runtime error|deadly signal" "$log" || tail -30 "$log"

@@ -405,7 +405,7 @@ std::string Hdf5File::read_string(const std::string& path) const {
                  H5Dclose);
   Handle type(check(H5Dget_type(dataset.get()), "cannot read the type", path), H5Tclose);
   Handle space(check(H5Dget_space(dataset.get()), "cannot read the shape", path), H5Sclose);
-  if (H5Tis_variable_str(type.get()) > 0) refuse_damaged_string_length(dataset.get(), path);
+  if (H5Tis_variable_str(type.get()) > 0) check_dataset_string(dataset.get(), path);
   return read_scalar_string(
       type.get(), space.get(),
       [&](hid_t memory, void* buffer) {
@@ -414,29 +414,49 @@ std::string Hdf5File::read_string(const std::string& path) const {
       [&](const std::string& reason) { fail("cannot read string", path, reason); });
 }
 
-// libhdf5 1.10 allocates a variable-length element's stored length (in H5T__conv_vlen, within
-// H5Dread) before it reads the element from the global heap, so a damaged length field makes it
-// ask for up to 4 GiB. liqdem writes a string dataset as a contiguous scalar, whose raw element
-// starts with that length (uint32, little-endian); it is read here and a length beyond the
-// file's size refused before H5Dread sees it.
-void Hdf5File::refuse_damaged_string_length(std::int64_t dataset, const std::string& path) const {
+StoredFileLayout Hdf5File::stored_layout(const std::string& object) const {
+  Handle create(check(H5Fget_create_plist(file_), "cannot read the file's layout", object), H5Pclose);
+  std::size_t address_bytes = 0, length_bytes = 0;
+  hsize_t user_block = 0;
+  check(H5Pget_sizes(create.get(), &address_bytes, &length_bytes), "cannot read the file's layout", object);
+  check(H5Pget_userblock(create.get(), &user_block), "cannot read the file's layout", object);
+  std::error_code error;
+  const auto size = std::filesystem::file_size(path_, error);
+  if (error) fail("cannot read the file's size", object, error.message());
+  if (address_bytes != 8 || length_bytes != 8)
+    fail("cannot check its stored string", object,
+         "addresses of " + std::to_string(address_bytes) + " and lengths of " +
+             std::to_string(length_bytes) + " bytes, where liqdem writes 8 and 8");
+  return {path_, size, user_block, 8, 8};
+}
+
+// The checks of Hdf5StoredString.hpp before libhdf5 reads a variable-length string. liqdem
+// writes a string dataset as a contiguous scalar, so its raw element lies at H5Dget_offset.
+void Hdf5File::check_dataset_string(std::int64_t dataset, const std::string& path) const {
   Handle create(check(H5Dget_create_plist(dataset), "cannot read the layout", path), H5Pclose);
   if (H5Pget_layout(create.get()) != H5D_CONTIGUOUS)
     fail("cannot read string", path, "a variable-length string not stored contiguously, as liqdem never writes one");
   const haddr_t offset = H5Dget_offset(dataset);
-  std::error_code error;
-  const auto file_size = std::filesystem::file_size(path_, error);
-  std::ifstream in(path_, std::ios::binary);
-  unsigned char length_bytes[4] = {};
-  if (offset == HADDR_UNDEF || error || !in.seekg(static_cast<std::streamoff>(offset)) ||
-      !in.read(reinterpret_cast<char*>(length_bytes), sizeof length_bytes))
-    fail("cannot read string", path, "its stored element lies outside the file (a damaged file?)");
-  const std::uint64_t length = length_bytes[0] | length_bytes[1] << 8 | length_bytes[2] << 16 |
-                               std::uint64_t{length_bytes[3]} << 24;
-  if (length > file_size)
-    fail("cannot read string", path,
-         "its stored length of " + std::to_string(length) + " bytes exceeds the file's " +
-             std::to_string(file_size) + " (a damaged file?)");
+  if (offset == HADDR_UNDEF) fail("cannot read string", path, "it has no stored element (a damaged file?)");
+  try {
+    const auto layout = stored_layout(path);
+    check_stored_string(layout, stored_string_at(layout, offset));
+  } catch (const DamagedString& damaged) {
+    fail("cannot read string", path, damaged.what());
+  }
+}
+
+void Hdf5File::check_attribute_string(const std::string& object, const std::string& name) const {
+  const std::string where = object + "@" + name;
+  H5O_info_t info;
+  check(H5Oget_info_by_name2(file_, object.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT),
+        "cannot look up", object);
+  try {
+    const auto layout = stored_layout(where);
+    check_stored_string(layout, stored_attribute_string(layout, info.addr, name));
+  } catch (const DamagedString& damaged) {
+    fail("cannot read attribute", where, damaged.what());
+  }
 }
 
 template <Hdf5Element T>
@@ -562,6 +582,7 @@ AttributeValue Hdf5File::attribute(const std::string& object, const std::string&
   Handle type(check(H5Aget_type(attribute.get()), "cannot read the type", where), H5Tclose);
   Handle space(check(H5Aget_space(attribute.get()), "cannot read the shape", where), H5Sclose);
   const auto type_class = H5Tget_class(type.get());
+  if (type_class == H5T_STRING && H5Tis_variable_str(type.get()) > 0) check_attribute_string(object, name);
   if (type_class == H5T_STRING)
     return read_scalar_string(
         type.get(), space.get(),

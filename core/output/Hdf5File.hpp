@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/geometry/Vec3.hpp"
+#include "core/output/Hdf5StoredString.hpp"
 
 namespace liqdem {
 
@@ -96,8 +97,11 @@ class Hdf5File {
   [[noreturn]] void fail(const std::string& action, const std::string& object,
                          const std::string& reason = {}) const;
   std::int64_t check(std::int64_t id, const std::string& action, const std::string& object) const;
-  // Refuses a variable-length string dataset whose stored length exceeds the file (Hdf5File.cpp).
-  void refuse_damaged_string_length(std::int64_t dataset, const std::string& path) const;
+  // Refuse a variable-length string whose stored bytes would make libhdf5 allocate without
+  // bound, loop or overrun (Hdf5StoredString.hpp), before libhdf5 reads it.
+  void check_dataset_string(std::int64_t dataset, const std::string& path) const;
+  void check_attribute_string(const std::string& object, const std::string& name) const;
+  StoredFileLayout stored_layout(const std::string& object) const;
 
   std::filesystem::path path_;
   std::int64_t file_ = -1;  // hid_t

@@ -448,15 +448,23 @@ void check_generation_fits(const SceneSpec& s, ParticleGeneration& g, const std:
                                    "] m");
   }
   // The neighbour grid needs at least 3 cells of one cut-off (2 r_max + skin) along a periodic
-  // x. Without a given skin the engine's default, from the radii the lattice will draw.
-  const double skin =
-      s.neighbour_skin ? *s.neighbour_skin : default_neighbour_skin(g.radius.draw(L.count(), g.seed));
-  const double needed = 3.0 * (2.0 * r_max + skin);
-  if (box.periodic_x && box.length_x() < needed)
-    errors.add(path + "/domain",
-               "periodic x needs the domain at least 3 x (largest diameter + neighbour skin) = " +
-                   format_number(needed) + " m long in x, got " + format_number(box.length_x()) +
-                   " m");
+  // x. Without a given skin the engine's default, from the radii the lattice will draw; that draw
+  // (one per particle) is made only when the default skin's largest value, 0.2 x 2 r_max, would
+  // not fit, since every drawn radius is at most r_max (the margin covers the mean's rounding).
+  const double largest_default_skin = 0.4 * r_max * (1.0 + 1e-9);
+  const bool fits_any_default_skin =
+      !s.neighbour_skin && box.length_x() >= 3.0 * (2.0 * r_max + largest_default_skin);
+  if (box.periodic_x && !fits_any_default_skin) {
+    const double skin = s.neighbour_skin
+                            ? *s.neighbour_skin
+                            : default_neighbour_skin(g.radius.draw(L.count(), g.seed));
+    const double needed = 3.0 * (2.0 * r_max + skin);
+    if (box.length_x() < needed)
+      errors.add(path + "/domain",
+                 "periodic x needs the domain at least 3 x (largest diameter + neighbour skin) = " +
+                     format_number(needed) + " m long in x, got " + format_number(box.length_x()) +
+                     " m");
+  }
   for (std::size_t i = 0; i < s.walls.size(); ++i) {
     const WallSpec& w = s.walls[i];
     if (w.face) continue;  // a face wall is covered by the domain fit above

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <thread>
 
@@ -183,6 +184,99 @@ TEST(Hdf5File, RefusesAStringWhoseStoredLengthExceedsTheFile) {
   const auto message = error_of([&] { reader.read_string("/case"); });
   EXPECT_NE(message.find("/case"), std::string::npos) << message;
   EXPECT_NE(message.find("exceeds the file's"), std::string::npos) << message;
+}
+
+// The offset of the first global heap collection's free-space object (index 0) in a file,
+// walking the collection as the format lays it out: "GCOL", version, reserved, size (8), then
+// objects of index (2), references (2), reserved (4), size (8) and data padded to 8 bytes.
+std::streamoff free_space_object(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto collection = bytes.find("GCOL");
+  if (collection == std::string::npos) return -1;
+  const auto u64 = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    for (int i = 7; i >= 0; --i) v = v << 8 | static_cast<unsigned char>(bytes[at + i]);
+    return v;
+  };
+  const std::size_t end = collection + u64(collection + 8);
+  for (std::size_t at = collection + 16; at + 16 <= end;) {
+    const unsigned index = static_cast<unsigned char>(bytes[at]) | static_cast<unsigned char>(bytes[at + 1]) << 8;
+    if (index == 0) return static_cast<std::streamoff>(at);
+    at += 16 + (u64(at + 8) + 7) / 8 * 8;
+  }
+  return -1;
+}
+
+// libhdf5 1.10 loops forever on a global heap collection whose free-space object has size 0
+// (a fuzzed file hung H5Aread; fuzz/regressions/result/hdf5-heap-free-space-of-size-zero). The
+// reader walks the collection first and refuses it, for an attribute and for a dataset.
+TEST(Hdf5File, RefusesAStringWhoseGlobalHeapCollectionWouldMakeLibhdf5Loop) {
+  ScratchDir dir;
+  const auto file = dir / "heap.h5";
+  {
+    Hdf5File out(file, Hdf5File::Access::Create);
+    out.write_string("/case", "{}");
+    out.create_group("/series");
+    out.set_attribute("/series", "columns", std::string("time,energy"));
+  }
+  {
+    const Hdf5File intact(file, Hdf5File::Access::ReadOnly);
+    EXPECT_EQ(intact.attribute_string("/series", "columns"), "time,energy");
+    EXPECT_EQ(intact.read_string("/case"), "{}");
+  }
+  const auto free_space = free_space_object(file);
+  ASSERT_GT(free_space, 0);
+  {
+    std::fstream damage(file, std::ios::in | std::ios::out | std::ios::binary);
+    damage.seekp(free_space + 8);
+    const char zero_size[8] = {};
+    damage.write(zero_size, sizeof zero_size);
+  }
+  const Hdf5File reader(file, Hdf5File::Access::ReadOnly);
+  const auto attribute = error_of([&] { reader.attribute_string("/series", "columns"); });
+  EXPECT_NE(attribute.find("'/series@columns'"), std::string::npos) << attribute;
+  EXPECT_NE(attribute.find("is empty"), std::string::npos) << attribute;
+  const auto dataset = error_of([&] { reader.read_string("/case"); });
+  EXPECT_NE(dataset.find("'/case'"), std::string::npos) << dataset;
+  EXPECT_NE(dataset.find("is empty"), std::string::npos) << dataset;
+}
+
+// An attribute's stored length that disagrees with its heap object would have libhdf5 allocate
+// the length and copy the object into it; both directions are refused.
+TEST(Hdf5File, RefusesAnAttributeStringWhoseStoredLengthIsNotItsHeapObjects) {
+  ScratchDir dir;
+  const auto file = dir / "length.h5";
+  const std::string units = "m/s^2 unique-marker";
+  {
+    Hdf5File out(file, Hdf5File::Access::Create);
+    out.create_group("/g");
+    out.set_attribute("/g", "units", units);
+  }
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The attribute message's element (length, collection address, index) follows its name;
+  // the length is the first little-endian uint32 after "units" equal to the string's length.
+  std::size_t at = bytes.find(std::string("units\0", 6));
+  ASSERT_NE(at, std::string::npos);
+  const unsigned char length[4] = {static_cast<unsigned char>(units.size()), 0, 0, 0};
+  at = bytes.find(std::string(reinterpret_cast<const char*>(length), 4), at);
+  ASSERT_NE(at, std::string::npos);
+  for (const unsigned char claimed : {std::uint8_t{1}, std::uint8_t{200}}) {
+    {
+      std::fstream damage(file, std::ios::in | std::ios::out | std::ios::binary);
+      damage.seekp(static_cast<std::streamoff>(at));
+      damage.put(static_cast<char>(claimed));
+    }
+    const Hdf5File reader(file, Hdf5File::Access::ReadOnly);
+    const auto message = error_of([&] { reader.attribute_string("/g", "units"); });
+    EXPECT_NE(message.find("'/g@units'"), std::string::npos) << message;
+    EXPECT_NE(message.find("stored length of " + std::to_string(claimed) +
+                           " bytes does not match its global heap object of " +
+                           std::to_string(units.size())),
+              std::string::npos)
+        << message;
+  }
 }
 
 TEST(Hdf5File, ErrorsNameTheFileAndTheObjectAndPrintNothing) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <random>
 
 #include "core/output/Hdf5File.hpp"
@@ -199,6 +200,30 @@ TEST(ResultFile, InconsistentStatesAreRefusedNamingTheField) {
 }
 
 // The standard HDF5 tool reads the file: h5dump prints our layout and values.
+// Damaged files the result fuzzer found, through the production reader (glibc's malloc, no
+// sanitizer), read as the fuzz target reads them: each is an Hdf5Error naming the file. One asks
+// libhdf5 for about 5e18 bytes (a continuation chunk's length in the root object header), which
+// malloc refuses and libhdf5 reports; one has a global heap collection libhdf5 would loop on.
+TEST(ResultFile, DamagedFilesFoundByTheFuzzerAreErrors) {
+  const auto saved = std::filesystem::path(LIQDEM_SOURCE_DIR) / "fuzz/regressions/result";
+  for (const char* name : {"hdf5-continuation-length-exabytes", "hdf5-heap-free-space-of-size-zero",
+                           "hdf5-shape-claims-gigabytes"}) {
+    std::string message = "no Hdf5Error";
+    try {
+      const ResultReader reader(saved / name);
+      reader.case_text();
+      for (const auto& series : reader.series_names()) reader.series(series);
+      for (const auto& cells : reader.cell_series_names()) reader.cell_series(cells);
+      for (std::size_t k = 0; k < reader.snapshot_count(); ++k) reader.snapshot(k);
+      if (reader.has_final_state()) reader.final_state();
+      reader.diagnostics();
+    } catch (const Hdf5Error& e) {
+      message = e.what();
+    }
+    EXPECT_NE(message.find((saved / name).string()), std::string::npos) << name << ": " << message;
+  }
+}
+
 TEST(ResultFile, ReadableByH5dump) {
   if (std::system("command -v h5dump > /dev/null 2>&1") != 0) GTEST_SKIP() << "h5dump not installed";
   ScratchDir dir;
