@@ -430,9 +430,18 @@ StoredFileLayout Hdf5File::stored_layout(const std::string& object) const {
   return {path_, size, user_block, 8, 8};
 }
 
+// A file this process also has open for writing (the daemon reads a running job's result) shares
+// libhdf5's metadata cache with the writer: libhdf5 reads what it built itself, and the bytes on
+// disk lag behind it, so the checks of the stored bytes do not apply.
+bool Hdf5File::written_by_this_process() const {
+  unsigned intent = 0;
+  return H5Fget_intent(file_, &intent) >= 0 && (intent & H5F_ACC_RDWR);
+}
+
 // The checks of Hdf5StoredString.hpp before libhdf5 reads a variable-length string. liqdem
 // writes a string dataset as a contiguous scalar, so its raw element lies at H5Dget_offset.
 void Hdf5File::check_dataset_string(std::int64_t dataset, const std::string& path) const {
+  if (written_by_this_process()) return;
   Handle create(check(H5Dget_create_plist(dataset), "cannot read the layout", path), H5Pclose);
   if (H5Pget_layout(create.get()) != H5D_CONTIGUOUS)
     fail("cannot read string", path, "a variable-length string not stored contiguously, as liqdem never writes one");
@@ -447,6 +456,7 @@ void Hdf5File::check_dataset_string(std::int64_t dataset, const std::string& pat
 }
 
 void Hdf5File::check_attribute_string(const std::string& object, const std::string& name) const {
+  if (written_by_this_process()) return;
   const std::string where = object + "@" + name;
   H5O_info_t info;
   check(H5Oget_info_by_name2(file_, object.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT),

@@ -102,6 +102,7 @@ class Hdf5File {
   void check_dataset_string(std::int64_t dataset, const std::string& path) const;
   void check_attribute_string(const std::string& object, const std::string& name) const;
   StoredFileLayout stored_layout(const std::string& object) const;
+  bool written_by_this_process() const;
 
   std::filesystem::path path_;
   std::int64_t file_ = -1;  // hid_t

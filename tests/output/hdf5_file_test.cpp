@@ -279,6 +279,21 @@ TEST(Hdf5File, RefusesAnAttributeStringWhoseStoredLengthIsNotItsHeapObjects) {
   }
 }
 
+// The daemon reads a running job's result while its writer holds the file open: libhdf5 shares
+// the writer's metadata, which is not on disk yet, so the stored-bytes checks must not refuse it
+// (web_view_browser's live page answered 500 until they stood aside for such a file).
+TEST(Hdf5File, ReadsTheStringsOfAFileThisProcessIsStillWriting) {
+  ScratchDir dir;
+  const auto file = dir / "live.h5";
+  Hdf5File writer(file, Hdf5File::Access::Create);
+  writer.write_string("/case", "{\"name\": \"live\"}");
+  writer.create_group("/series/pack");
+  writer.set_attribute("/series/pack", "columns", std::string("height"));
+  const Hdf5File reader(file, Hdf5File::Access::ReadOnly);
+  EXPECT_EQ(reader.attribute_string("/series/pack", "columns"), "height");
+  EXPECT_EQ(reader.read_string("/case"), "{\"name\": \"live\"}");
+}
+
 TEST(Hdf5File, ErrorsNameTheFileAndTheObjectAndPrintNothing) {
   ScratchDir dir;
   const auto file = dir / "errors.h5";
