@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <sstream>
 #include <stdexcept>
 
@@ -465,6 +466,9 @@ void Simulation::run_fused_steps(long long steps) {
   const bool grouped = !groups_.empty(), serial_part = grouped || !models_.empty();
   long long done = 0;
   bool drifted = false;  // the current step has drifted but has no forces yet (list rebuilt)
+  // A model's exception may not leave the parallel region (the runtime would terminate the
+  // process, and a daemon with it): it is kept, every thread leaves, and it is thrown after.
+  std::exception_ptr model_failure;
   while (done < steps) {
     const long long start = done;
     const bool drift_first = !drifted;
@@ -496,11 +500,16 @@ void Simulation::run_fused_steps(long long steps) {
           {
             // In the order of the per-step loop (run_steps_in_own_regions), for the same bits.
             sum_wall_forces();
-            if (!models_.empty()) add_model_forces();
+            try {
+              if (!models_.empty()) add_model_forces();
+            } catch (...) {
+              model_failure = std::current_exception();
+            }
             sum_group_forces();
             advance_group_velocities(h, time_);
           }
 #pragma omp barrier
+          if (model_failure) break;
           for (int t = first_range; t < loop_threads_; t += stride)
             for (std::size_t i = thread_begin_[t]; i < thread_begin_[t + 1]; ++i) close_kick(i, h);
         } else {
@@ -528,6 +537,7 @@ void Simulation::run_fused_steps(long long steps) {
         done = s;
       }
     }
+    if (model_failure) std::rethrow_exception(model_failure);
     if (drifted) rebuild_neighbours();
   }
 }

@@ -33,7 +33,6 @@ double specimen_pore_pressure(const PoreWaterGrid& grid, int cap) {
 
 TorsionShearStage::TorsionShearStage(StageRun& run, const StageSpec& spec, const TorsionShearLoading& load)
     : run_(run),
-      spec_(spec),
       load_(load),
       specimen_(type_torsion_specimen(run.sim, run.water ? &run.water->grid().cells() : nullptr, load, spec.name)),
       area_(run.sim.domain().size().x() * run.sim.domain().size().y()),

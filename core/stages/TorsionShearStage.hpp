@@ -53,7 +53,6 @@ class TorsionShearStage {
   std::optional<SpecimenState> record_specimen_state(double cycle);
 
   StageRun& run_;
-  const StageSpec& spec_;
   const TorsionShearLoading& load_;
   TorsionSpecimen specimen_;
   std::optional<SideWallFriction> wall_friction_;  // restores the walls' friction with the stage

@@ -219,6 +219,40 @@ TEST(Assembly, GroupsAndModelsInsideOneRegionEqualStepsInTheirOwnRegions) {
   EXPECT_EQ(fused, stepped);
 }
 
+// A model that fails mid-run (as the pore water does when a cell has no pore volume left) makes
+// run() throw its exception, on one thread and on two, inside the fused region or not: an
+// exception escaping an OpenMP region would terminate the process (a daemon and its jobs).
+TEST(Assembly, AModelsExceptionInsideTheRunLeavesRunAsThatException) {
+  struct FailsAtStep : StepModel {
+    FailsAtStep(bool inside, int step) : inside_(inside), step_(step) {}
+    std::string name() const override { return "fails"; }
+    StepPhase phase() const override { return StepPhase::Body; }
+    bool runs_inside_parallel_region() const override { return inside_; }
+    void add_forces(StepContext&) override {
+      if (++calls_ == step_) throw std::runtime_error("no pore volume left");
+    }
+    bool inside_;
+    int step_, calls_ = 0;
+  };
+  for (int threads : {1, 2})
+    for (bool inside : {true, false}) {
+      Simulation sim = settling_gas(threads);
+      RigidGroup lid;
+      lid.name = "lid";
+      for (std::uint32_t i = 0; i < 100; ++i) lid.members.push_back(i);
+      sim.add_group(lid);
+      sim.add_model(std::make_unique<FailsAtStep>(inside, 50));
+      sim.prepare();
+      try {
+        sim.run(600);
+        ADD_FAILURE() << "run(600) returned; threads " << threads << ", inside " << inside;
+      } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "no pore volume left");
+      }
+      EXPECT_EQ(sim.steps_done(), 49) << "threads " << threads << ", inside " << inside;
+    }
+}
+
 // Models run by phase, and within a phase in the order added; a removed one no longer acts.
 TEST(Assembly, ModelsRunByPhaseAndAreRemovedByHandle) {
   struct Named : StepModel {
