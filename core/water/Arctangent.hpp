@@ -2,7 +2,9 @@
 // atan2(y, x) for the closed forms of SolidVolumeInCell and SolidFaceFlux: Cephes' rational
 // approximation of atan on [0, 0.66] (relative error 2e-16) after an exact octant reduction.
 // Within 2 ulps of std::atan2 (tests/water/SolidVolumeInCell_test.cpp measures it); a third of
-// its instructions, and no call: the geometry sweep takes several per grain and step.
+// its instructions, and no call: the geometry sweep takes several per grain and step. For
+// normal finite arguments whose sum |x| + |y| does not overflow (the geometry's are lengths of a
+// cell's size): with subnormal or overflowing ones it is wrong, and no caller passes them.
 #include <cmath>
 #include <numbers>
 
@@ -22,8 +24,7 @@ inline double arctangent(double y, double x) {
   const double q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
                     4.853903996359136964868e2) * z + 1.945506571482613964425e2;
   double a = t + t * (z * p / q);
-  // 3.06e-17 is the part of pi/4 below its double's last bit.
-  if (upper) a += std::numbers::pi / 4 + 3.061616997868382943065e-17;
+  if (upper) a += std::numbers::pi / 4;
   // The folds add back the parts of pi/2 and pi below their doubles' last bits.
   if (ay > ax) a = (std::numbers::pi / 2 - a) + 6.123233995736765886130e-17;
   if (x < 0.0) a = (std::numbers::pi - a) + 1.224646799147353177226e-16;

@@ -39,7 +39,8 @@ void WaterParameters::validate() const {
 // D = PV(t-1)/Ew. The pattern is fixed per topology, so it is ordered (AMD), laid out and analysed
 // once: each step writes the values into their slots of the ordered upper triangle and
 // refactorises numerically, only when dt, k or any PV(t-1) changed. The values and their sums are
-// those the triplet assembly and Eigen's own ordering gave, so the same bits.
+// those the triplet assembly and Eigen's own ordering gave; the factorisation agrees to round-off
+// (its columns are now sorted, which the permuted copy's were not).
 struct PoreWaterGrid::ImplicitSolver {
   std::vector<std::ptrdiff_t> unknown;  // cell -> row, -1 for a prescribed cell
   std::vector<std::size_t> cell_of_row;

@@ -135,7 +135,8 @@ TEST(ReferenceBoundaries, NullTestMembrane) {
 // interior porosity and K the skeleton's bulk modulus when sealed (SkeletonBulkModulus, the Voigt
 // estimate), Ew the water's 2.2e8 Pa. Within 0.03: see the bound's reasoning in
 // docs/liquefaction.md, "Undrained B". Measured (session 9, 33 min at a load of 14-19): 1.013
-// against 0.989 (n 0.399, K 5.95e6 Pa); above 1 as the plate's area exceeds the specimen's.
+// against 0.989 (n 0.399, K 5.95e6 Pa). Above 1, which an elastic skeleton cannot give: likely
+// the pore pressure's drift after the seal, measured without a baseline (docs/liquefaction.md).
 TEST(ReferenceBoundaries, UndrainedBWithTheMembrane) {
   nlohmann::json c = wet_shear(1e-6, 1);
   c["stages"][0]["undrained_load_step"] = 2000.0;
