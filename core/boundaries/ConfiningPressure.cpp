@@ -6,6 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace liqdem {
 
@@ -52,20 +54,20 @@ void ConfiningPressure::select_outermost(ParticleArrays& p, const Domain& d) {
   for (std::size_t c = 0; c < lowest_.size(); ++c)
     if (lowest_[c] >= 0) envelope_.push_back(p.position[lowest_[c]].y() - p.radius[lowest_[c]]);
   if (envelope_.empty()) return;
-  double column_mean = 0;
-  auto median = [this, &column_mean] {
-    column_mean = std::accumulate(envelope_.begin(), envelope_.end(), 0.0) / static_cast<double>(envelope_.size());
+  // The columns' median outer extent (the envelope) and their mean.
+  auto median_and_mean = [this] {
+    const double mean = std::accumulate(envelope_.begin(), envelope_.end(), 0.0) / static_cast<double>(envelope_.size());
     const auto mid = envelope_.begin() + static_cast<std::ptrdiff_t>(envelope_.size() / 2);
     std::nth_element(envelope_.begin(), mid, envelope_.end());
-    return *mid;
+    return std::pair{*mid, mean};
   };
-  const double lo_side = envelope_lo_ = median();
-  mean_lo_ = column_mean;
+  std::tie(envelope_lo_, mean_lo_) = median_and_mean();
+  const double lo_side = envelope_lo_;
   envelope_.clear();
   for (std::size_t c = 0; c < highest_.size(); ++c)
     if (highest_[c] >= 0) envelope_.push_back(p.position[highest_[c]].y() + p.radius[highest_[c]]);
-  const double hi_side = envelope_hi_ = median();
-  mean_hi_ = column_mean;
+  std::tie(envelope_hi_, mean_hi_) = median_and_mean();
+  const double hi_side = envelope_hi_;
   for (std::size_t c = 0; c < lowest_.size(); ++c) {
     if (lowest_[c] < 0) continue;
     const std::size_t lo = static_cast<std::size_t>(lowest_[c]), hi = static_cast<std::size_t>(highest_[c]);
