@@ -9,6 +9,8 @@
 #include <fstream>
 #include <string>
 
+#include <hdf5.h>
+
 #include "core/output/ResultReader.hpp"
 
 namespace {
@@ -29,6 +31,17 @@ void read_everything(const liqdem::ResultReader& reader) {
 }
 
 }  // namespace
+
+// libhdf5 frees a free-list block back to malloc once its list holds over 64 KiB (its default),
+// so the metadata cache of every H5Fopen (an H5C_t of about 0.6 MB, calloc'd) came from fresh
+// pages each execution: page faults and the clearing took most of the CPU. Keeping each regular
+// list up to 8 MiB lets the next open reuse that block, as small blocks already are.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  // Regular lists raised; array and block lists at libhdf5's defaults (4 MiB and 256 KiB, 16 MiB
+  // and 1 MiB, H5FL.c).
+  H5set_free_list_limits(16 << 20, 8 << 20, 4 << 20, 256 << 10, 16 << 20, 1 << 20);
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   {

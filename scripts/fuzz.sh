@@ -3,11 +3,13 @@
 # UndefinedBehaviorSanitizer in their own build folder, replays the saved crash inputs
 # (fuzz/regressions/<target>/), then fuzzes each target for the given time and prints, per
 # target, executions, executions per second and coverage (libFuzzer's cov: edges, ft: features).
-#   scripts/fuzz.sh [--time SECONDS] [--runs N] [--seed S] [--only TARGET[,TARGET...]] [--build-dir DIR]
+#   scripts/fuzz.sh [--time SECONDS] [--runs N] [--seed S] [--only TARGET[,TARGET...]] [--nice N] [--build-dir DIR]
 # --time is per target (default 60 without --runs); --runs stops a target after N executions, or
 # at --time if that is given too and comes first; --seed
 # fixes libFuzzer's random seed, so a run from the same corpus mutates the same way (the test
 # suite's short run uses it: it checks the targets still run clean, and finds nothing by chance).
+# --nice is the niceness of the build and the fuzzing (default 10; a campaign given a core may run
+# nearer 0).
 # The corpus grows in DIR/corpus/<target> across runs; seeds come from examples/ and tests/.
 # A crash leaves its input in DIR/crashes/<target>/ and makes the script exit 1. Exits 77 (a
 # skip, for ctest) when clang-14 is not installed.
@@ -17,6 +19,7 @@ seconds=""
 runs=""
 seed=""
 only=""
+niceness=10
 build=build-fuzz
 while (($#)); do
   case $1 in
@@ -24,8 +27,9 @@ while (($#)); do
     --runs) runs=$2; shift 2 ;;
     --only) only=$2; shift 2 ;;
     --seed) seed=$2; shift 2 ;;
+    --nice) niceness=$2; shift 2 ;;
     --build-dir) build=$2; shift 2 ;;
-    *) echo "fuzz: unknown option '$1' (known: --time, --runs, --seed, --only, --build-dir)" >&2; exit 2 ;;
+    *) echo "fuzz: unknown option '$1' (known: --time, --runs, --seed, --only, --nice, --build-dir)" >&2; exit 2 ;;
   esac
 done
 if ! command -v clang++-14 >/dev/null || ! command -v clang-14 >/dev/null; then
@@ -51,7 +55,7 @@ for target in "${targets[@]}"; do
   binaries+=("liqdem_fuzz_$target")
   [[ $target == result ]] && binaries+=(liqdem_fuzz_result_seed)
 done
-nice -n 10 cmake --build "$build" -j2 --target "${binaries[@]}" >"$build/build.log" 2>&1 \
+nice -n "$niceness" cmake --build "$build" -j2 --target "${binaries[@]}" >"$build/build.log" 2>&1 \
   || { grep -m5 -A5 "error" "$build/build.log" || tail -50 "$build/build.log"; exit 1; }
 
 # Seeds, rewritten each run from the sources.
@@ -129,7 +133,10 @@ for target in "${targets[@]}"; do
   log=$build/$target.log
   # -timeout is wall-clock: on the shared machine, under nice, 10 s fired on inputs that run in
   # 20-50 ms when the process was not scheduled; 60 s still catches a hang (a loop in libhdf5).
-  if ! nice -n 10 "$binary" "${limit[@]}" -print_final_stats=1 -timeout=60 -rss_limit_mb=2048 \
+  # -reload=0: libFuzzer rereads the corpus folder every second by default, to pick up what
+  # parallel jobs add, and re-executes the files it finds newer than its last read (at first,
+  # the whole corpus); one process fuzzes a folder here (docs/fuzzing.md, measured).
+  if ! nice -n "$niceness" "$binary" "${limit[@]}" -print_final_stats=1 -timeout=60 -rss_limit_mb=2048 -reload=0 \
       -artifact_prefix="$crashes/" "$corpus" "$seeds/$target" >"$log" 2>&1; then
     echo "fuzz: $target: FAILED, input saved in $crashes/:"
     grep -m1 -A30 -E "ERROR: |runtime error|deadly signal" "$log" || tail -30 "$log"
