@@ -466,9 +466,18 @@ void Simulation::run_fused_steps(long long steps) {
   const bool grouped = !groups_.empty(), serial_part = grouped || !models_.empty();
   long long done = 0;
   bool drifted = false;  // the current step has drifted but has no forces yet (list rebuilt)
-  // A model's exception may not leave the parallel region (the runtime would terminate the
-  // process, and a daemon with it): it is kept, every thread leaves, and it is thrown after.
-  std::exception_ptr model_failure;
+  // An exception may not leave the parallel region (the runtime would terminate the process, and
+  // a daemon with it). What the serial parts call (models, a group's prescribed velocity) is run
+  // through `guarded`: the exception is kept, every thread leaves at the next barrier, and it is
+  // thrown after.
+  std::exception_ptr step_failure;
+  const auto guarded = [&step_failure](auto&& serial_part_of_step) {
+    try {
+      serial_part_of_step();
+    } catch (...) {
+      step_failure = std::current_exception();
+    }
+  };
   while (done < steps) {
     const long long start = done;
     const bool drift_first = !drifted;
@@ -480,10 +489,12 @@ void Simulation::run_fused_steps(long long steps) {
       for (;;) {
         if (drift) {
 #pragma omp masked
-          begin_step_bookkeeping();
-          // The drift of a group's members reads the velocity the bookkeeping just gave it.
+          guarded([this] { begin_step_bookkeeping(); });
+          // The drift of a group's members reads the velocity the bookkeeping just gave it. Without
+          // groups the bookkeeping calls nothing that can throw.
           if (grouped) {
 #pragma omp barrier
+            if (step_failure) break;
           }
           for (int t = first_range; t < loop_threads_; t += stride) range_max_d2_[t] = kick_drift_range(t);
 #pragma omp barrier
@@ -500,16 +511,14 @@ void Simulation::run_fused_steps(long long steps) {
           {
             // In the order of the per-step loop (run_steps_in_own_regions), for the same bits.
             sum_wall_forces();
-            try {
+            guarded([&] {
               if (!models_.empty()) add_model_forces();
-            } catch (...) {
-              model_failure = std::current_exception();
-            }
-            sum_group_forces();
-            advance_group_velocities(h, time_);
+              sum_group_forces();
+              advance_group_velocities(h, time_);
+            });
           }
 #pragma omp barrier
-          if (model_failure) break;
+          if (step_failure) break;
           for (int t = first_range; t < loop_threads_; t += stride)
             for (std::size_t i = thread_begin_[t]; i < thread_begin_[t + 1]; ++i) close_kick(i, h);
         } else {
@@ -537,7 +546,7 @@ void Simulation::run_fused_steps(long long steps) {
         done = s;
       }
     }
-    if (model_failure) std::rethrow_exception(model_failure);
+    if (step_failure) std::rethrow_exception(step_failure);
     if (drifted) rebuild_neighbours();
   }
 }
@@ -597,13 +606,21 @@ void Simulation::run_steps_in_own_regions(long long steps) {
 void Simulation::run(long long steps) {
   if (!prepared_)
     throw std::logic_error("simulation: the scene changed since it was prepared; call prepare() before stepping");
+  if (!failed_step_.empty())
+    throw std::logic_error("simulation: a step threw (" + failed_step_ +
+                           ") and left the state part way through that step; it cannot be stepped again");
   const bool fused = loop_threads_ == 1 || std::all_of(models_.begin(), models_.end(), [](const auto& m) {
                        return m->runs_inside_parallel_region();
                      });
-  if (fused)
-    run_fused_steps(steps);
-  else
-    run_steps_in_own_regions(steps);
+  try {
+    if (fused)
+      run_fused_steps(steps);
+    else
+      run_steps_in_own_regions(steps);
+  } catch (const std::exception& e) {
+    failed_step_ = e.what();
+    throw;
+  }
 }
 
 ContactHistory Simulation::contact_history() const {

@@ -2,6 +2,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/boundaries/PlaneWall.hpp"
@@ -91,7 +92,8 @@ class Simulation {
 
   // Steps of a prepared simulation (std::logic_error otherwise). A run of several steps keeps one
   // OpenMP parallel region open (left only to rebuild the neighbour list) unless a model cannot
-  // run inside it (StepModel::runs_inside_parallel_region) and the run uses several threads.
+  // run inside it (StepModel::runs_inside_parallel_region) and the run uses several threads. What a
+  // step throws leaves run() as that exception; such a simulation refuses to run again.
   void step() { run(1); }
   void run(long long steps);
 
@@ -216,6 +218,7 @@ class Simulation {
   int threads_ = 1;       // as asked for
   int loop_threads_ = 1;  // what the particle loops use: 1 below kParallelParticles
   bool prepared_ = false;
+  std::string failed_step_;  // what a step threw; a simulation left part way through a step runs no more
   bool forces_current_ = false;  // force/torque hold the forces of the current state
   double dt_ = 0;
   double time_ = 0;

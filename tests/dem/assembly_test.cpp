@@ -250,7 +250,35 @@ TEST(Assembly, AModelsExceptionInsideTheRunLeavesRunAsThatException) {
         EXPECT_STREQ(e.what(), "no pore volume left");
       }
       EXPECT_EQ(sim.steps_done(), 49) << "threads " << threads << ", inside " << inside;
+      // The failed step is half done (forces of some models added, others not): no more steps.
+      EXPECT_THROW(sim.run(1), std::logic_error);
+      EXPECT_EQ(sim.steps_done(), 49);
     }
+}
+
+// The same for a group's prescribed velocity, which the step's serial bookkeeping calls.
+TEST(Assembly, APrescribedVelocitysExceptionLeavesRunAsThatException) {
+  for (int threads : {1, 2}) {
+    Simulation sim = settling_gas(threads);
+    RigidGroup lid;
+    lid.name = "lid";
+    for (std::uint32_t i = 0; i < 100; ++i) lid.members.push_back(i);
+    const double fails_after = 20.5 * sim.time_step();  // inside step 21, which does not finish
+    lid.prescribed_velocity[2] = [fails_after](double t) {
+      if (t > fails_after) throw std::runtime_error("velocity history ends");
+      return 0.0;
+    };
+    sim.add_group(lid);
+    sim.prepare();
+    try {
+      sim.run(600);
+      ADD_FAILURE() << "run(600) returned; threads " << threads;
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "velocity history ends");
+    }
+    EXPECT_EQ(sim.steps_done(), 20) << "threads " << threads;
+    EXPECT_THROW(sim.run(1), std::logic_error);
+  }
 }
 
 // Models run by phase, and within a phase in the order added; a removed one no longer acts.
