@@ -363,10 +363,10 @@ void read_loading(PackingLoading& loading, ObjectReader& r, const StageContext& 
 }
 void read_loading(TorsionShearLoading& loading, ObjectReader& r, const StageContext& ctx, StageSpec& stage) {
   loading = parse_torsion(r, ctx);
-  // The B check's rise and hold take two loading periods before the cycles.
+  // The B check's holds, rise and fall take five loading periods before the cycles (UndrainedLoadStep).
   if (loading.control.frequency > 0)
     stage.end.time = loading.consolidation_time +
-                     (loading.control.cycles + (loading.undrained_load_step ? 2 : 0)) / loading.control.frequency;
+                     (loading.control.cycles + (loading.undrained_load_step ? 5 : 0)) / loading.control.frequency;
 }
 void read_loading(BoilingLoading& loading, ObjectReader& r, const StageContext& ctx, StageSpec& stage) {
   read_end(r, ctx, stage);

@@ -56,6 +56,8 @@ void add(StageAttributes& a, const TorsionShearResult& r) {
     const TorsionShearResult::LoadStep& s = *r.load_step;
     a("load_step_increment_pa", s.increment);
     a("load_step_pore_pressure_rise_pa", s.pore_pressure_rise);
+    a("load_step_unbaselined_rise_pa", s.unbaselined_rise);
+    a("load_step_drift_pa", s.drift);
     a("load_step_B", s.pore_pressure_rise / s.increment);
     a("load_step_skeleton_bulk_modulus_pa", s.skeleton_bulk_modulus);
     if (s.interior_porosity) {

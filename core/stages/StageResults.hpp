@@ -62,7 +62,9 @@ struct TorsionShearResult {
   // The B check (undrained_load_step): du / dsigma against 1 / (1 + n K / Ew).
   struct LoadStep {
     double increment = 0;               // Pa, on sigma_v and Pc
-    double pore_pressure_rise = 0;      // Pa, du
+    double pore_pressure_rise = 0;      // Pa, du: the raised hold's u over the mean of the holds before and after
+    double unbaselined_rise = 0;        // Pa, the raised hold's u over the hold before alone (drift included)
+    double drift = 0;                   // Pa, u of the hold after the fall over the hold before the rise
     std::optional<double> interior_porosity;  // n when sealed; none on a specimen with no interior
     double skeleton_bulk_modulus = 0;   // Pa, K when sealed (SkeletonBulkModulus)
     double water_bulk_modulus = 0;      // Pa, Ew

@@ -176,8 +176,7 @@ void TorsionShearStage::seal() {
   }
   // The B check: K over the bed between the membrane's envelopes, n the interior's.
   LoadStepRun step;
-  step.start = sim.time();
-  step.u_before = u0_;
+  step.step = UndrainedLoadStep(sim.time(), load_.control.frequency, *load_.undrained_load_step);
   step.result.increment = *load_.undrained_load_step;
   if (consolidated_specimen_) step.result.interior_porosity = consolidated_specimen_->interior.porosity;
   const double volume = sim.domain().size().x() * (cell_pressure_->envelope_hi() - cell_pressure_->envelope_lo()) *
@@ -186,28 +185,23 @@ void TorsionShearStage::seal() {
       skeleton_bulk_modulus(sim.particles(), sim.neighbours(), sim.contact_law(), sim.domain().length_x(), volume);
   step.result.water_bulk_modulus = run_.water->grid().parameters().bulk_modulus;
   load_step_ = step;
-  control_->start_at(sim.time() + 2 / load_.control.frequency);
+  control_->start_at(step.step.end());
 }
 
-double TorsionShearStage::load_step_rise(double t) const {
-  if (!load_step_) return 0.0;
-  return *load_.undrained_load_step * std::clamp((t - load_step_->start) * load_.control.frequency, 0.0, 1.0);
-}
+double TorsionShearStage::load_step_rise(double t) const { return load_step_ ? load_step_->step.rise(t) : 0.0; }
 
-// Over the hold's second half (the cap and the plate ring as the rise ends) the specimen's mean
-// excess pressure is averaged; du is its rise over the pressure when sealed.
 void TorsionShearStage::observe_load_step() {
   const double t = run_.sim.time();
   const double u = specimen_pore_pressure(run_.water->grid(), specimen_.cap);
-  if ((t - load_step_->start) * load_.control.frequency >= 1.5) {
-    load_step_->u_sum += u;
-    ++load_step_->steps;
-  }
+  UndrainedLoadStep& step = load_step_->step;
+  step.observe(t, u);
   if (t < control_->start()) return;
-  load_step_->result.pore_pressure_rise = load_step_->u_sum / std::max(1L, load_step_->steps) - load_step_->u_before;
-  // The cycles count ru from the pressure they start at, under the raised loads.
+  load_step_->result.pore_pressure_rise = step.pore_pressure_rise();
+  load_step_->result.unbaselined_rise = step.unbaselined_rise();
+  load_step_->result.drift = step.drift();
+  // The cycles count ru from the pressure they start at, the loads back where they were sealed.
   u0_ = u;
-  sigma0_ = load_.vertical_stress + *load_.undrained_load_step - u0_;
+  sigma0_ = load_.vertical_stress - u0_;
   consolidation_->pore_pressure = u0_;
   consolidation_->vertical_stress = sigma0_;
   start_cycles();

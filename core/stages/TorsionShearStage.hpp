@@ -14,6 +14,7 @@
 #include "core/stages/Stage.hpp"
 #include "core/stages/StageResults.hpp"
 #include "core/stages/TorsionSpecimen.hpp"
+#include "core/stages/UndrainedLoadStep.hpp"
 
 namespace liqdem {
 
@@ -42,8 +43,7 @@ class TorsionShearStage {
   // then, or after the B check's load step.
   void seal();
   void start_cycles();
-  // The load step's rise on sigma_v and Pc at t [Pa]: 0 before it, then linear over one loading
-  // period to undrained_load_step.
+  // The B check's rise on sigma_v and Pc at t [Pa] (UndrainedLoadStep), 0 without it.
   double load_step_rise(double t) const;
   void observe_load_step();
   void measure();
@@ -90,10 +90,9 @@ class TorsionShearStage {
   double u0_ = 0;                           // pore pressure when the cycles start
   double ru_ = 0, tau_ = 0, sigma_eff_;
   bool sealed_ = false, cycling_ = false;
-  // The B check under way: when it started, u before it, the hold's sum of u and its steps.
+  // The B check under way: its schedule and windows, and the result it fills.
   struct LoadStepRun {
-    double start = 0, u_before = 0, u_sum = 0;
-    long steps = 0;
+    UndrainedLoadStep step;
     TorsionShearResult::LoadStep result;
   };
   std::optional<LoadStepRun> load_step_;

@@ -94,17 +94,29 @@ fs::path run(const nlohmann::json& c, const std::string& name) {
 // 4.5e8 Pa) would give, about 0.2 % of the elastic strain a 1e-6 shear may couple to at most;
 // the issue measured 0.001 with the old membrane. The stops take under 2 % of Pc (the issue's
 // goal).
-// The travel: over the cycles (from their start; the consolidation before them squeezes the
-// specimen under the newly full Pc and is no part of a null test), the membrane surface's travel
-// (its outside volume's change over its area) and the grains' own outer surface's (the first
-// sphere each tile's line meets, MembraneSurface::grain_surface: no bridging, no winners) agree
-// within 2 micrometres, 0.14 % of the smallest grain's diameter. Sealed, the specimen cannot
-// change volume: 2 micrometres of travel over the side area (8e-4 m^2) unmatched by the plate
-// would raise u by Ew dV / PV, about 100 kPa. What the bound catches is a surface that moves
-// while the grains under it do not (or the reverse): a membrane whose water is tied to no
-// surface, like the per-grain integral of session 7 (28 against 139 micrometres at rest).
-// Measured (session 9, 48 min at a load of 14-19): max |ru| 0.0054, stops 0.0096 of Pc, over the
-// cycles membrane 0.052 and grain surface 0.388 micrometres.
+// The travel, the membrane surface's (its outside volume's change over its area) against the
+// grains' own outer surface's (the first sphere each tile's line meets,
+// MembraneSurface::grain_surface: no bridging, no winners). Over the cycles at 1e-6 the sides
+// hardly move (nanometres to a few tenths of a micrometre), so there a membrane that stayed put
+// would agree with its grains as well as one that follows them; only the consolidation before
+// the cycles, which squeezes the specimen under the newly full Pc, moves them far enough to tell.
+// Since the stage's start, then: the grains' surface must have moved in at least 10
+// micrometres (for the comparison to mean something), and the membrane at least half as far.
+// One-sided, because the two part by the change of the membrane's mean sag over the hollows
+// between the outer grains (along a tile's line the surface is never inside a grain:
+// d^2 / 2R <= r - sqrt(r^2 - d^2) for R = d_max >= r), and under the consolidation that sag
+// shrinks: the membrane pushes on the grains it rests on, the outermost, which move in towards
+// the recessed ones, so the surface levels and moves in further than the grains' outer points.
+// Measured: 45.9 against 32.0 micrometres (session 9), 57.0 against 14.7 (session 10, the B
+// run's packing after the coupled solver's round-off changes): the sag's share differs by
+// packing, so no upper bound is set. A membrane that did not move (0) fails, as does one that
+// lagged its grains by more than half their travel. Over the cycles the two must still agree
+// within 1 micrometre (session 9: 0.34 over six cycles; session 10: 3e-11 m over one): sealed,
+// 1 micrometre over the side area (8e-4 m^2) unmatched by the plate would raise u by
+// Ew dV / PV, about 50 kPa.
+// Measured (session 9, 48 min at a load of 14-19): max |ru| 0.0054, stops 0.0096 of Pc; since
+// the stage's start membrane 45.9 and grain surface 32.0 micrometres, over the cycles 0.052 and
+// 0.388. Session 10: docs/liquefaction.md.
 TEST(ReferenceBoundaries, NullTestMembrane) {
   const nlohmann::json c = wet_shear(1e-6, 6);
   const fs::path f = run(c, "null_membrane");
@@ -124,30 +136,45 @@ TEST(ReferenceBoundaries, NullTestMembrane) {
                 number(r, k + "side_mean_envelope_inward_travel_m"));
   }
   EXPECT_LE(h.largest_abs, 0.02);
+  const double grains = number(r, "shear/grain_surface_inward_travel_m");
+  ASSERT_GE(grains, 10e-6) << "the sides moved too little since the stage's start to compare the membrane with them";
+  EXPECT_GE(number(r, "shear/membrane_inward_travel_m"), 0.5 * grains);
   EXPECT_NEAR(number(r, "shear/cycles_membrane_inward_travel_m"), number(r, "shear/cycles_grain_surface_inward_travel_m"),
-              2e-6);
+              1e-6);
   EXPECT_LT(stops, 0.02);
 }
 
-// Undrained B with the membrane: once sealed, sigma_v and Pc raised together by 2 kPa (the
-// stage's undrained_load_step: a rise over one period, a hold over another, du the specimen's
-// mean excess pressure over the hold's second half). Skempton's B = 1 / (1 + n K / Ew), n the
-// interior porosity and K the skeleton's bulk modulus when sealed (SkeletonBulkModulus, the Voigt
-// estimate), Ew the water's 2.2e8 Pa. Within 0.03: see the bound's reasoning in
-// docs/liquefaction.md, "Undrained B". Measured (session 9, 33 min at a load of 14-19): 1.013
-// against 0.989 (n 0.399, K 5.95e6 Pa). Above 1, which an elastic skeleton cannot give: likely
-// the pore pressure's drift after the seal, measured without a baseline (docs/liquefaction.md).
+// Undrained B with the membrane: once sealed, sigma_v and Pc raised together by 2 kPa and
+// lowered again (the stage's undrained_load_step: holds of one period before the rise, at the
+// raised loads and after the fall, du the raised hold's mean excess pressure over the mean of the
+// other two, so a drift of the sealed packing's pressure linear in time cancels). Skempton's
+// B = 1 / (1 + n K / Ew), n the interior porosity and K the skeleton's bulk modulus when sealed
+// (SkeletonBulkModulus, the Voigt estimate), Ew the water's 2.2e8 Pa.
+// The bound is one-sided where the physics is: an elastic skeleton takes a share of the step, so
+// B <= 1 whatever its stiffness (docs/liquefaction.md, "Undrained B"); 0.005 above 1 (10 Pa of
+// the 2 kPa) is left for what the baseline cannot remove: the cap's and plate's ringing over a
+// half-period window and a drift that is not linear over the four periods between the outer
+// windows (the session 9 run drifted 49 Pa, without a baseline, from the seal to its hold). Below, the formula's
+// estimate less 0.03: the loading is not isotropic (x periodic) and the Voigt K is an upper bound,
+// so the true B lies between 1 / (1 + 1.36 n K / Ew) and 1 (the docs' reasoning; about 0.015 on
+// this strip) and a membrane that let water out would pull B far below.
+// Measured (session 9, one-sided rise without a baseline, 33 min at a load of 14-19): 1.013
+// against 0.989 (n 0.399, K 5.95e6 Pa). With the baseline: see docs/liquefaction.md.
 TEST(ReferenceBoundaries, UndrainedBWithTheMembrane) {
   nlohmann::json c = wet_shear(1e-6, 1);
   c["stages"][0]["undrained_load_step"] = 2000.0;
   const ResultReader r(run(c, "undrained_b"));
   const double measured = number(r, "shear/load_step_B"), expected = number(r, "shear/load_step_expected_B");
-  std::printf("undrained B: du / dsigma %.4f (du %.1f Pa), 1 / (1 + n K / Ew) %.4f with n %.4f, K %.4g Pa; stops %.4f "
-              "of Pc\n",
-              measured, number(r, "shear/load_step_pore_pressure_rise_pa"), expected,
+  std::printf("undrained B: du / dsigma %.4f (du %.1f Pa; against the hold before alone %.1f Pa; drift from the hold "
+              "before to the hold after %.1f Pa), 1 / (1 + n K / Ew) %.4f with n %.4f, K %.4g Pa; stops %.4f of Pc\n",
+              measured, number(r, "shear/load_step_pore_pressure_rise_pa"),
+              number(r, "shear/load_step_unbaselined_rise_pa"), number(r, "shear/load_step_drift_pa"), expected,
               number(r, "shear/load_step_interior_porosity"), number(r, "shear/load_step_skeleton_bulk_modulus_pa"),
               number(r, "shear/side_wall_load_fraction"));
-  EXPECT_NEAR(measured, expected, 0.03);
+  std::printf("  travel since the stage's start: membrane %.3g m, grain surface %.3g m\n",
+              number(r, "shear/membrane_inward_travel_m"), number(r, "shear/grain_surface_inward_travel_m"));
+  EXPECT_LE(measured, 1.005);
+  EXPECT_GE(measured, expected - 0.03);
 }
 
 // Null test between the rigid y walls (frictionless): the cells see every volume change, so any
