@@ -116,7 +116,8 @@ fs::path run(const nlohmann::json& c, const std::string& name) {
 // Ew dV / PV, about 50 kPa.
 // Measured (session 9, 48 min at a load of 14-19): max |ru| 0.0054, stops 0.0096 of Pc; since
 // the stage's start membrane 45.9 and grain surface 32.0 micrometres, over the cycles 0.052 and
-// 0.388. Session 10: docs/liquefaction.md.
+// 0.388. Session 10 (23 min at a load of 7-10): max |ru| 0.0012, stops 0.0154 of Pc; since the
+// start 57.0 and 14.7 micrometres, over the cycles 0.0215 and 0.0094.
 TEST(ReferenceBoundaries, NullTestMembrane) {
   const nlohmann::json c = wet_shear(1e-6, 6);
   const fs::path f = run(c, "null_membrane");
@@ -158,8 +159,10 @@ TEST(ReferenceBoundaries, NullTestMembrane) {
 // estimate less 0.03: the loading is not isotropic (x periodic) and the Voigt K is an upper bound,
 // so the true B lies between 1 / (1 + 1.36 n K / Ew) and 1 (the docs' reasoning; about 0.015 on
 // this strip) and a membrane that let water out would pull B far below.
-// Measured (session 9, one-sided rise without a baseline, 33 min at a load of 14-19): 1.013
-// against 0.989 (n 0.399, K 5.95e6 Pa). With the baseline: see docs/liquefaction.md.
+// Measured (session 9, a rise without a baseline, 33 min at a load of 14-19): 1.013 against
+// 0.989 (n 0.399, K 5.95e6 Pa). Session 10, with the baseline, on the packing the code builds
+// since the coupled solver's round-off changes (23 min at a load of 6-10): 0.983 (0.984 without
+// the baseline, drift 5.4 Pa) against 0.990 (n 0.395, K 5.83e6 Pa).
 TEST(ReferenceBoundaries, UndrainedBWithTheMembrane) {
   nlohmann::json c = wet_shear(1e-6, 1);
   c["stages"][0]["undrained_load_step"] = 2000.0;
@@ -206,6 +209,8 @@ TEST(ReferenceBoundaries, NullTestDryConstantVolume) {
 // (almost) no pore pressure: ru_max <= 0.03 and no drift, ru after cycle 10 minus after cycle 1
 // <= 0.01 (the bounds; a consolidation still creeping at 5e-4 strain per cycle would add
 // about 0.17 per cycle, and a membrane that leaks or pumps water shows as such a drift).
+// Measured (session 10, 32 min at a load of 6-10): max |ru| 0.0018, ru after cycle 1 0.0011,
+// after cycle 10 0.0014.
 TEST(ReferenceBoundaries, ElasticThresholdMembrane) {
   const nlohmann::json c = wet_shear(1e-5, 10);
   const RuHistory h = ru_history(run(c, "elastic_membrane"), c["stages"][0]["control"]["frequency"], 10);
