@@ -1,5 +1,6 @@
 // Fuzzes the HDF5 result reader on mutated files: every reader call either returns or throws a
-// std::exception, never crashes. The bytes go to a scratch file because HDF5 opens files.
+// std::exception, never crashes. The bytes go to a scratch file because the reader opens a path
+// (its stored-string checks read the file as well as libhdf5; docs/fuzzing.md on a file image).
 #include <unistd.h>
 
 #include <cstddef>
@@ -33,9 +34,9 @@ void read_everything(const liqdem::ResultReader& reader) {
 }  // namespace
 
 // libhdf5 frees a free-list block back to malloc once its list holds over 64 KiB (its default),
-// so the metadata cache of every H5Fopen (an H5C_t of about 0.6 MB, calloc'd) came from fresh
-// pages each execution: page faults and the clearing took most of the CPU. Keeping each regular
-// list up to 8 MiB lets the next open reuse that block, as small blocks already are.
+// so the metadata cache of every H5Fopen (an H5C_t of over 512 KiB, calloc'd) came from fresh
+// pages each execution: page faults and the clearing took over half the CPU. Keeping each
+// regular list up to 8 MiB lets the next open reuse that block, as small blocks already are.
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   // Regular lists raised; array and block lists at libhdf5's defaults (4 MiB and 256 KiB, 16 MiB
   // and 1 MiB, H5FL.c).
