@@ -35,7 +35,7 @@ Simulation make_simulation(const Bed& bed, int threads, long long reorder_interv
   s.threads = threads;
   s.reorder_interval = reorder_interval;
   s.time_step = kTimeStep;
-  s.neighbour_skin = 0.4e-3;  // the peers' skin: 0.2 x median diameter
+  s.neighbour_skin = kNeighbourSkin;
   const Vec3 lo = bed.domain.lo, hi = bed.domain.hi;
   std::vector<PlaneWall> walls{PlaneWall("y_lo", lo, Vec3::UnitY()),
                                PlaneWall("y_hi", hi, -Vec3::UnitY()),
@@ -48,7 +48,7 @@ Simulation make_simulation(const Bed& bed, int threads, long long reorder_interv
 BedTiming time_steps(const Bed& bed, int threads, long long steps, long long reorder_interval,
                      const std::function<void(const Simulation&)>& after_timing) {
   Simulation sim = make_simulation(bed, threads, reorder_interval);
-  sim.run(200);  // lists built, history warmed, caches hot
+  sim.run(kWarmUpSteps);
   const std::size_t builds = sim.neighbours().builds();
   const std::clock_t cpu_start = std::clock();
   const auto start = std::chrono::steady_clock::now();

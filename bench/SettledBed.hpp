@@ -13,6 +13,8 @@
 namespace liqdem::bench {
 
 inline constexpr double kDensity = 2650, kTimeStep = 3e-6, kSettledVrms = 1e-3;
+inline constexpr double kNeighbourSkin = 0.4e-3;  // m, the peers' skin: 0.2 x median diameter
+inline constexpr long long kWarmUpSteps = 200;    // before the timed steps: lists built, caches hot
 
 struct Bed {
   Domain domain;
@@ -35,7 +37,7 @@ struct BedTiming {
   std::size_t builds;  // neighbour-list builds during the timed steps
 };
 
-// The packing bench's figure: `steps` timed steps on the bed after 200 to warm lists and caches;
+// The packing bench's figure: `steps` timed steps on the bed after kWarmUpSteps;
 // `after_timing` sees the simulation once the clock has stopped (the bench writes a result there).
 BedTiming time_steps(const Bed& bed, int threads, long long steps, long long reorder_interval = 0,
                      const std::function<void(const Simulation&)>& after_timing = {});
