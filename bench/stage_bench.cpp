@@ -310,5 +310,11 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
-  return bed_sizes.empty() ? run_examples(set, examples, cut) : run_bed(set, bed_sizes, tiles);
+  try {
+    return bed_sizes.empty() ? run_examples(set, examples, cut) : run_bed(set, bed_sizes, tiles);
+  } catch (const std::exception& e) {
+    // A stage the physics refuses (a shortened packing that has not settled) is the run's answer.
+    std::fprintf(stderr, "liqdem_stage_bench: %s\n", e.what());
+    return 1;
+  }
 }
