@@ -15,6 +15,7 @@
 // the grid's y boundary (sum of a^2 times the depth inside the cell's y range), and the pore
 // volume is what is left: h^3 - solid - outside. MembranePressure pushes each winning grain with
 // (Pc - u) dV_outside / dx_i, the reciprocal of the volume its motion sweeps.
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -69,11 +70,16 @@ class MembraneSurface {
 
  private:
   void drape_side(const ParticleArrays& particles, int side);
-  // Calls visit(tile, d^2, e, i) for every grain i (base and plate excluded) and tile of `side`
-  // whose centre lies within reach of the grain's in (x, z); e the grain's outer extent's depth
-  // in from the side's boundary. Grains deeper than `skip` are passed over.
+  // Grain i's outer extent's depth in from `side`'s boundary, e_i = in (y_i - boundary) - r_i.
+  double outer_depth(const ParticleArrays& particles, std::size_t i, int side) const;
+  // Grain i's (x, z) in tile units, tile (tx, k)'s centre at (tx, k).
+  std::array<double, 2> tile_coordinates(const ParticleArrays& particles, std::size_t i) const;
+  // Calls visit(tile, d^2) for every tile of a side whose centre lies within reach of the point
+  // (gx, gz) in tile units, row by row over the reach's disc (a tile again for each periodic image).
   template <class Visit>
-  void for_tiles_in_reach(const ParticleArrays& particles, int side, double skip, Visit&& visit) const;
+  void for_tiles_near(double gx, double gz, Visit&& visit) const;
+  // The largest depth offered so far (best_) over the cell columns a disc of reach around (gx, gz) touches.
+  double bound_near(double gx, double gz) const;
 
   CellGrid grid_;
   int nx_, nz_;           // tiles along x and z on each side
@@ -83,8 +89,9 @@ class MembraneSurface {
   std::vector<double> height_[2];  // per side, per tile (x fastest): the surface's depth in from the side's boundary [m]
   std::vector<long> winner_[2];    // per side, per tile: grain, or -1
   std::vector<double> best_;       // a drape's scratch, per tile: the smallest depth offered so far [m]
-  double deepest_[2] = {0, 0};     // per side: the largest depth of the surface in from the boundary [m]
-  bool draped_ = false;
+  std::vector<double> bound_;      // a drape's scratch, per cell column (x, z): the largest best_ in it [m]
+  std::vector<std::size_t> last_winners_;  // a drape's scratch: the side's winners at the last drape
+  std::vector<char> offered_;      // a drape's scratch, per grain: offered in the first pass
   std::vector<double> outside_;
   std::vector<Rest> rests_;
 };
