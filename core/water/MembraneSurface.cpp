@@ -144,9 +144,9 @@ std::vector<double> MembraneSurface::grain_surface(const ParticleArrays& p) cons
 // height_ holds the surface's depth in from the side's boundary, D_t = min_i [e_i + d^2 / (2 R)],
 // e_i the depth of grain i's outer extent; the same form on both sides. Each tile takes the
 // smallest (D, grain index) over the grains within reach, which no order of offers changes. The
-// last drape's winners offer first; a grain shallower nowhere than the deepest best in the cell
-// columns its reach touches then cannot win (D >= e_i), so the grains inside the specimen are
-// passed over without visiting their tiles.
+// last drape's winners offer first; a grain whose e_i then exceeds the largest best in every cell
+// column its reach touches cannot win anywhere (its D >= e_i), so the grains inside the specimen
+// are passed over without visiting their tiles.
 void MembraneSurface::drape_side(const ParticleArrays& p, int side) {
   const double in = side == 0 ? 1.0 : -1.0;
   const double length_x = grid_.n[0] * grid_.h;
