@@ -73,13 +73,14 @@ std::array<double, 2> MembraneSurface::tile_coordinates(const ParticleArrays& p,
 }
 
 // The tiles are the integer points of the disc d^2 = ((jx - gx)^2 + (k - gz)^2) a^2 <= reach^2.
-// Each row's range comes from the disc's half-chord, widened by 1e-6 of a tile, beyond what the
-// round-off of d^2 and of the half-chord can move a tile's edge (a few 1e-8 of a tile at the
-// disc's top and bottom, where the chord is the square root of a difference), so that the d^2
-// test alone decides which tiles are visited, as it did over the whole square around the grain.
+// Each row's range comes from the disc's half-chord, widened beyond what the round-off of d^2
+// and of the half-chord can move a tile's edge, so that the d^2 test alone decides which tiles
+// are visited, as it did over the whole square around the grain. That round-off is about 1e-8
+// of a tile per tile of reach at the disc's top and bottom (the chord is the square root of a
+// difference of squares), so the widening is 1e-6 of a tile per tile of reach, at least 1e-6.
 template <class Visit>
 void MembraneSurface::for_tiles_near(double gx, double gz, Visit&& visit) const {
-  constexpr double margin = 1e-6;
+  const double margin = 1e-6 * std::max(1.0, reach_ / a_);
   const bool periodic = grid_.is_periodic(0);
   const double r2 = reach_ * reach_, reach_tiles = reach_ / a_ + margin;
   const int k_lo = std::max(floor_to_int(gz - reach_tiles) + 1, 0);

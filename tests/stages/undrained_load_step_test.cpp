@@ -43,14 +43,20 @@ TEST(UndrainedLoadStep, ALinearDriftCancelsFromTheBaselinedRise) {
   EXPECT_NEAR(s.drift(), 4 * 25, 0.01);
 }
 
-// Ringing of the cap at 400 Hz (ten cycles per half-period window), 200 Pa: its residue in each
-// window's mean is below 1 Pa, 5e-4 of B.
+// Ringing of the cap, 200 Pa, at frequencies that fit no whole number of cycles in a
+// half-period window (about 10-11 cycles of 405-437 Hz in 25 ms): a window's mean keeps at most
+// A / (pi N) of it, so du at most 2 A / (pi N), about 12 Pa (6e-3 of B); measured 1-6 Pa. Windows
+// of a single step would keep up to the whole 200 Pa.
 TEST(UndrainedLoadStep, TheWindowsAverageTheRinging) {
-  const double B = 0.97;
-  const UndrainedLoadStep s = stepped([&](double t, double rise) {
-    return B * rise + 200 * std::sin(2 * std::numbers::pi * 400 * (t - sealed) + 0.3);
-  });
-  EXPECT_NEAR(s.pore_pressure_rise() / increment, B, 5e-4);
+  const double B = 0.97, amplitude = 200, window = 0.5 / frequency;
+  for (double ring : {405.0, 413.0, 437.0}) {
+    const UndrainedLoadStep s = stepped([&](double t, double rise) {
+      return B * rise + amplitude * std::sin(2 * std::numbers::pi * ring * (t - sealed) + 0.3);
+    });
+    const double cycles_per_window = ring * window;
+    EXPECT_NEAR(s.pore_pressure_rise(), B * increment, 2 * amplitude / (std::numbers::pi * cycles_per_window))
+        << ring << " Hz";
+  }
 }
 
 // A drift that decays (a packing settling after the seal, 200 Pa with a time constant of 2

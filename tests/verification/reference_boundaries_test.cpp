@@ -102,16 +102,18 @@ fs::path run(const nlohmann::json& c, const std::string& name) {
 // the cycles, which squeezes the specimen under the newly full Pc, moves them far enough to tell.
 // Since the stage's start, then: the grains' surface must have moved in at least 10
 // micrometres (for the comparison to mean something), and the membrane at least half as far.
-// One-sided, because the two part by the change of the membrane's mean sag over the hollows
-// between the outer grains (along a tile's line the surface is never inside a grain:
-// d^2 / 2R <= r - sqrt(r^2 - d^2) for R = d_max >= r), and under the consolidation that sag
-// shrinks: the membrane pushes on the grains it rests on, the outermost, which move in towards
-// the recessed ones, so the surface levels and moves in further than the grains' outer points.
-// Measured: 45.9 against 32.0 micrometres (session 9), 57.0 against 14.7 (session 10, the B
-// run's packing after the coupled solver's round-off changes): the sag's share differs by
-// packing, so no upper bound is set. A membrane that did not move (0) fails, as does one that
-// lagged its grains by more than half their travel. Over the cycles the two must still agree
-// within 1 micrometre (session 9: 0.34 over six cycles; session 10: 3e-11 m over one): sealed,
+// The two part by the change of the membrane's mean sag over the hollows between the outer
+// grains, roughly (the membrane's travel averages over every tile, the grains' over the tiles
+// whose line meets a grain both times). Along a tile's line the surface is never inside a grain
+// (d^2 / 2R <= r - sqrt(r^2 - d^2) for R = d_max >= r), so the sag is never negative; that bounds
+// the membrane's travel from above (by the grains' travel plus the sag at the start), not from
+// below. The lower bound of half the grains' travel is empirical: the sag shrank under
+// consolidation in both packings measured, 45.9 against 32.0 micrometres (session 9) and 57.0
+// against 14.7 (session 10, the B run's packing after the coupled solver's round-off changes),
+// as the outermost grains the membrane rests on move in towards the recessed ones. The sag's
+// share differs by packing, so no upper bound is set. A membrane that did not move (0) fails,
+// as does one that lagged its grains by more than half their travel. Over the cycles the two
+// must still agree within 1 micrometre (session 9: 0.34 over six cycles): sealed,
 // 1 micrometre over the side area (8e-4 m^2) unmatched by the plate would raise u by
 // Ew dV / PV, about 50 kPa.
 // Measured (session 9, 48 min at a load of 14-19): max |ru| 0.0054, stops 0.0096 of Pc; since
@@ -155,7 +157,9 @@ TEST(ReferenceBoundaries, NullTestMembrane) {
 // B <= 1 whatever its stiffness (docs/liquefaction.md, "Undrained B"); 0.005 above 1 (10 Pa of
 // the 2 kPa) is left for what the baseline cannot remove: the cap's and plate's ringing over a
 // half-period window and a drift that is not linear over the four periods between the outer
-// windows (the session 9 run drifted 49 Pa, without a baseline, from the seal to its hold). Below, the formula's
+// windows (the session 9 run drifted 49 Pa, without a baseline, from the seal to its hold). A
+// drift that keeps its direction leaves at most half of itself in du, so the margin holds only
+// for a drift of at most 20 Pa between the outer holds, which the test asks too. Below, the formula's
 // estimate less 0.03: the loading is not isotropic (x periodic) and the Voigt K is an upper bound,
 // so the true B lies between 1 / (1 + 1.36 n K / Ew) and 1 (the docs' reasoning; about 0.015 on
 // this strip) and a membrane that let water out would pull B far below.
@@ -176,6 +180,7 @@ TEST(ReferenceBoundaries, UndrainedBWithTheMembrane) {
               number(r, "shear/side_wall_load_fraction"));
   std::printf("  travel since the stage's start: membrane %.3g m, grain surface %.3g m\n",
               number(r, "shear/membrane_inward_travel_m"), number(r, "shear/grain_surface_inward_travel_m"));
+  EXPECT_LE(std::abs(number(r, "shear/load_step_drift_pa")), 20.0) << "the 0.005 margin above B = 1 assumes a small drift";
   EXPECT_LE(measured, 1.005);
   EXPECT_GE(measured, expected - 0.03);
 }

@@ -18,11 +18,14 @@ using namespace liqdem;
 
 namespace {
 
-// Per tile of both sides (the y = lo side's first, x fastest): the winning grain, or -1.
-std::vector<long> exhaustive_winners(const CellGrid& cells, const ParticleArrays& p, double r_median, double d_max) {
+// Per tile of both sides (the y = lo side's first, x fastest) below the top plane: the winning
+// grain, or -1.
+std::vector<long> exhaustive_winners(const CellGrid& cells, int top_plane, const ParticleArrays& p, double r_median,
+                                     double d_max) {
   const int per_cell = static_cast<int>(std::ceil(cells.h / r_median - 1e-9));
   const double a = cells.h / per_cell;
-  const int nx = cells.n[0] * per_cell, nz = cells.n[2] * per_cell;
+  const int nx = cells.n[0] * per_cell, nz = top_plane * per_cell;
+  const int images = cells.periodic_x ? static_cast<int>(std::ceil(d_max / (nx * a))) + 1 : 0;
   const double inv_2r = 0.5 / d_max;
   std::vector<long> winner(2 * static_cast<std::size_t>(nx) * nz, -1);
   for (int side = 0; side < 2; ++side) {
@@ -36,8 +39,7 @@ std::vector<long> exhaustive_winners(const CellGrid& cells, const ParticleArrays
           if (p.type[i] == ParticleType::Base || p.type[i] == ParticleType::LoadingPlate) continue;
           const double e = in * (p.position[i].y() - boundary) - p.radius[i];
           const double gx = (p.position[i].x() - cells.lo.x()) / a - 0.5, gz = (p.position[i].z() - cells.lo.z()) / a - 0.5;
-          for (int image = -1; image <= 1; ++image) {
-            if (image != 0 && !cells.periodic_x) continue;
+          for (int image = -images; image <= images; ++image) {
             const double dx = (tx + image * nx - gx) * a, dz = (k - gz) * a;
             const double d2 = dx * dx + dz * dz;
             if (d2 > d_max * d_max) continue;
@@ -73,7 +75,7 @@ void expect_exhaustive_drape(bool periodic) {
     MembraneSurface fresh(cells, cells.n[2], r_median, d_max);
     fresh.drape(p);
     ASSERT_EQ(fresh.unsupported_tiles(), 0u) << "the grains must cover every tile for the volumes to compare";
-    EXPECT_EQ(draped_winners(warm, tiles_per_side), exhaustive_winners(cells, p, r_median, d_max)) << "drape " << drape;
+    EXPECT_EQ(draped_winners(warm, tiles_per_side), exhaustive_winners(cells, cells.n[2], p, r_median, d_max)) << "drape " << drape;
     EXPECT_EQ(draped_winners(fresh, tiles_per_side), draped_winners(warm, tiles_per_side)) << "drape " << drape;
     EXPECT_EQ(fresh.outside(), warm.outside()) << "drape " << drape;
     // Moves of up to 0.05 mm each way, and every tenth grain (another tenth each drape) thrown
@@ -92,3 +94,52 @@ void expect_exhaustive_drape(bool periodic) {
 TEST(MembraneDrape, IsTheExhaustiveSurfaceOnAPeriodicSide) { expect_exhaustive_drape(true); }
 
 TEST(MembraneDrape, IsTheExhaustiveSurfaceBetweenWalls) { expect_exhaustive_drape(false); }
+
+// The cases a dense random bed never reaches, where a wrong bound or tile range would show:
+// sparse grains (tiles no grain reaches: a bound of +inf), exact lattices (ties, decided by the
+// grain index; lattice points on tile edges, d^2 exactly the reach), grains outside the grid in x
+// and above the top plane, a reach wider than the periodic side, reaches of 2-8 median radii and
+// one of 150 (where the tile range's widening must grow with the reach), 1-4 columns of cells, and
+// grains moved, thrown and swapped in index between drapes. Each drape against the brute force.
+TEST(MembraneDrape, IsTheExhaustiveSurfaceOnSparseLatticeAndSeamBeds) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double h = 0.005;
+  for (int c = 0; c < 200; ++c) {
+    const int nx = 1 + c % 4, ny = 2 + c % 3, nz = 2 + (c / 4) % 4, top_plane = 1 + c % nz;
+    const bool periodic = c % 2;
+    const double r_median = std::vector<double>{0.001, 0.0013, 0.0025, 0.0006}[(c / 2) % 4];
+    const double d_max = (c == 199 ? 150.0 : std::vector<double>{2.0, 3.2, 5.0, 8.0}[(c / 8) % 4]) * r_median;
+    const CellGrid cells = CellGrid::covering(Domain{Vec3::Zero(), Vec3(nx * h, ny * h, nz * h), periodic}, h);
+    const int bed = (c / 32) % 3;  // sparse random, lattice, dense random
+    ParticleArrays p;
+    for (int i = 0, n = bed == 0 ? 5 + c % 20 : bed == 2 ? 200 : 0; i < n; ++i)
+      p.add(Vec3((1.4 * unit(rng) - 0.2) * nx * h, unit(rng) * ny * h, (1.2 * unit(rng) - 0.1) * nz * h),
+            r_median * (0.6 + 0.8 * unit(rng)), 2650);
+    if (bed == 1) {
+      const double pitch = std::vector<double>{r_median, 2 * r_median, h / 2, h / 3}[c % 4];
+      for (double x = 0; x < nx * h - 1e-12; x += pitch)
+        for (double z = 0; z < nz * h; z += pitch)
+          for (double y : {0.0, r_median, ny * h - r_median, ny * h}) p.add(Vec3(x, y, z), r_median, 2650);
+    }
+    for (std::size_t i = 0; i < p.size(); i += 7) p.type[i] = i % 2 ? ParticleType::Base : ParticleType::LoadingPlate;
+    MembraneSurface surface(cells, top_plane, r_median, d_max);
+    const std::size_t tiles_per_side = static_cast<std::size_t>(surface.side_area() / surface.tile_area() / 2 + 0.5);
+    for (int drape = 0; drape < 8; ++drape) {
+      surface.drape(p);
+      ASSERT_EQ(draped_winners(surface, tiles_per_side), exhaustive_winners(cells, top_plane, p, r_median, d_max))
+          << "case " << c << ", drape " << drape;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (bed == 1 && drape % 2 == 0) continue;  // the lattice keeps its ties on every other drape
+        p.position[i] += (drape % 3 == 2 ? 5e-3 : 2e-4) * Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+      }
+      if (drape % 2)  // the last drape's winners now name other grains
+        for (std::size_t i = 0, j = p.size() - 1; i < j; i += 3, j = p.size() - 1 - i) {
+          std::swap(p.position[i], p.position[j]);
+          std::swap(p.radius[i], p.radius[j]);
+          std::swap(p.type[i], p.type[j]);
+        }
+    }
+  }
+}
+
