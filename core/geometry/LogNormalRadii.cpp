@@ -16,6 +16,16 @@ void LogNormalRadii::check() const {
          std::to_string(max) + "]");
   if (median < min || median > max)
     fail("median " + std::to_string(median) + " lies outside the clip range");
+  if (accepted_fraction() < kLeastAcceptedFraction)
+    fail("log_std " + std::to_string(log_std) + " spreads the radii so far beyond the clip range that only " +
+         std::to_string(accepted_fraction()) + " of the draws fall inside it (at least " +
+         std::to_string(kLeastAcceptedFraction) + " needed)");
+}
+
+double LogNormalRadii::accepted_fraction() const {
+  if (log_std == 0) return 1;
+  const auto below = [this](double r) { return 0.5 * std::erfc(-std::log(r / median) / (log_std * std::sqrt(2.0))); };
+  return below(max) - below(min);
 }
 
 std::vector<double> LogNormalRadii::draw(std::size_t n, std::uint64_t seed) const {
@@ -24,8 +34,8 @@ std::vector<double> LogNormalRadii::draw(std::size_t n, std::uint64_t seed) cons
   std::normal_distribution<double> normal(std::log(median), log_std);
   std::vector<double> radii;
   radii.reserve(n);
-  // The median lies inside the clip range, so at least half of all draws are accepted and the
-  // redraw loop ends quickly.
+  // check() asks that at least kLeastAcceptedFraction of the draws fall inside the clip range,
+  // so the redraw loop ends.
   while (radii.size() < n) {
     const double r = log_std == 0 ? median : std::exp(normal(rng));
     if (r >= min && r <= max) radii.push_back(r);

@@ -13,6 +13,14 @@ struct LogNormalRadii {
   double min = 0.6e-3;   // m
   double max = 1.6e-3;   // m
 
+  // The share of log-normal draws inside [min, max]: Phi(ln(max / median) / log_std) -
+  // Phi(ln(min / median) / log_std), 1 without spread.
+  double accepted_fraction() const;
+  // The least accepted_fraction drawn by redrawing: below it the redraws (on average one over
+  // the fraction per radius) would make a validation or a run hang on a spread far wider than
+  // its clip range.
+  static constexpr double kLeastAcceptedFraction = 0.01;
+
   // Throws std::invalid_argument naming the field when the distribution cannot be drawn.
   void check() const;
 

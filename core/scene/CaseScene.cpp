@@ -124,6 +124,13 @@ LogNormalRadii parse_radius(const json& v, const std::string& path, CaseErrors& 
   if (log_std) radius.log_std = *log_std;
   if (lo) radius.min = *lo;
   if (hi) radius.max = *hi;
+  if (median && log_std && lo && hi && errors.size() == before &&
+      radius.accepted_fraction() < LogNormalRadii::kLeastAcceptedFraction)
+    r.error("log_std", "a spread of " + format_number(radius.log_std) + " puts only " +
+                           format_number(radius.accepted_fraction()) + " of the log-normal draws inside the clip range [" +
+                           format_number(radius.min) + ", " + format_number(radius.max) + "] m; at least " +
+                           format_number(LogNormalRadii::kLeastAcceptedFraction) +
+                           " is needed (draws outside are redrawn): narrow log_std or widen clip");
   valid = r.is_object() && errors.size() == before;
   return radius;
 }

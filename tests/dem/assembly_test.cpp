@@ -386,5 +386,21 @@ TEST(Assembly, LogNormalRadiiFollowTheirDistribution) {
   EXPECT_THROW((LogNormalRadii{2e-3, 0.25, 0.6e-3, 1.6e-3}.check()), std::invalid_argument);
 }
 
+// The accepted share of unclipped draws (the far-out sample above) against accepted_fraction:
+// 20,000 draws give a binomial standard error of about 1.6e-3 at 0.95, so 0.01 is six of them. A
+// spread far wider than its clip range (found by the case fuzzer: the redraws never ended) is
+// refused before drawing.
+TEST(Assembly, LogNormalRadiiRefuseASpreadTheirClipRangeCannotHold) {
+  const LogNormalRadii clipped{1e-3, 0.25, 0.6e-3, 1.6e-3};
+  const std::vector<double> r = LogNormalRadii{1e-3, 0.25, 1e-6, 1}.draw(20000, 5);
+  const double inside = static_cast<double>(std::count_if(r.begin(), r.end(), [&](double x) {
+                          return x >= clipped.min && x <= clipped.max;
+                        })) / static_cast<double>(r.size());
+  EXPECT_NEAR(clipped.accepted_fraction(), inside, 0.01);
+  EXPECT_DOUBLE_EQ((LogNormalRadii{1e-3, 0.0, 1e-3, 1e-3}.accepted_fraction()), 1.0);
+  EXPECT_THROW((LogNormalRadii{1e-3, 3.3e17, 0.7e-3, 1.0015e-3}.draw(72, 5)), std::invalid_argument);
+  EXPECT_THROW((LogNormalRadii{1e-3, 50, 0.9e-3, 1.1e-3}.check()), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace liqdem

@@ -53,6 +53,11 @@ const Malformed kMalformed[] = {
     {"negative log_std", T,
      R"([{"op":"replace","path":"/scene/particles/radius/log_std","value":-0.1}])",
      "/scene/particles/radius/log_std", ">= 0"},
+    // Found by the case fuzzer: a spread so wide that no draw fell inside the clip range kept
+    // the validator redrawing forever (a submit that never answers).
+    {"log_std far wider than the clip range", T,
+     R"([{"op":"replace","path":"/scene/particles/radius/log_std","value":3.3e17}])",
+     "/scene/particles/radius/log_std", "of the log-normal draws inside the clip range"},
     {"density as a string", T,
      R"([{"op":"replace","path":"/scene/particles/density","value":"2650"}])",
      "/scene/particles/density", "expected a number > 0 kg/m^3, got string"},
