@@ -259,8 +259,7 @@ TorsionShearStage::SidePositions TorsionShearStage::side_positions() const {
   return s;
 }
 
-TorsionShearResult::SideTravel TorsionShearStage::side_travel_since(const SidePositions& from) const {
-  const SidePositions now = side_positions();
+TorsionShearResult::SideTravel TorsionShearStage::side_travel(const SidePositions& from, const SidePositions& now) {
   TorsionShearResult::SideTravel t;
   t.median_envelope = now.median_envelope - from.median_envelope;
   t.mean_envelope = now.mean_envelope - from.mean_envelope;
@@ -331,11 +330,12 @@ TorsionShearResult TorsionShearStage::finish(double ran) {
   TorsionShearResult r;
   if (cycling_) r.final_specimen = record_specimen_state(control_->cycles(sim.time()));
   if (sides_at_start_) {
-    r.side_travel_stage = side_travel_since(*sides_at_start_);
-    if (sides_at_cycles_) r.side_travel_cycles = side_travel_since(*sides_at_cycles_);
+    const SidePositions now = side_positions();
+    r.side_travel_stage = side_travel(*sides_at_start_, now);
+    if (sides_at_cycles_) r.side_travel_cycles = side_travel(*sides_at_cycles_, now);
     if (const MembraneSurface* m = membrane_pressure_ ? run_.water->grid().membrane() : nullptr) {
       r.membrane_unsupported_fraction = m->unsupported_tiles() * m->tile_area() / m->side_area();
-      const std::vector<double> g = m->grain_surface(sim.particles());
+      const std::vector<double>& g = now.grain_surface;
       r.grain_surface_missed_tiles = std::count_if(g.begin(), g.end(), [](double D) { return !std::isfinite(D); });
     }
   }

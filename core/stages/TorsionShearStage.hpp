@@ -83,7 +83,7 @@ class TorsionShearStage {
     std::vector<double> grain_surface;  // in water: per tile (MembraneSurface::grain_surface)
   };
   SidePositions side_positions() const;
-  TorsionShearResult::SideTravel side_travel_since(const SidePositions& from) const;
+  static TorsionShearResult::SideTravel side_travel(const SidePositions& from, const SidePositions& now);
   std::optional<SidePositions> sides_at_start_, sides_at_cycles_;
   double displacement_ = 0, plate_dz_ = 0;  // plate motion since the stage start
   double sigma0_;                           // effective vertical stress when the cycles start
