@@ -9,20 +9,6 @@
 
 namespace liqdem {
 
-namespace {
-
-// Kinetic energy over the energy of lifting every grain by its diameter: a dimensionless
-// measure of motion that does not depend on the number or size of grains.
-double settling_measure(const Simulation& sim) {
-  const ParticleArrays& p = sim.particles();
-  const double g = sim.gravity().norm();
-  double lift = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) lift += p.mass[i] * g * 2 * p.radius[i];
-  return lift > 0 ? kinetic_energy(p) / lift : 0.0;
-}
-
-}  // namespace
-
 PackingStage::PackingStage(StageRun& run, const StageSpec& spec, const PackingLoading& loading)
     : run_(run), spec_(spec), loading_(loading), material_(run.sim.contact_law().parameters()),
       settle_(spec.end.settling) {

@@ -36,6 +36,7 @@ void add(StageAttributes& a, const PackingResult& r) {
 void add(StageAttributes& a, const HoldResult& r) { a("time_s", r.time); }
 
 void add(StageAttributes& a, const TorsionShearResult& r) {
+  a("start_kinetic_energy_ratio", r.start_kinetic_energy_ratio);
   if (r.consolidation) {
     if (r.consolidation->pore_pressure) a("pore_pressure_at_cycle_start_pa", *r.consolidation->pore_pressure);
     a("consolidation_settlement_m", r.consolidation->settlement);
@@ -76,6 +77,8 @@ void add(StageAttributes& a, const TorsionShearResult& r) {
   if (r.side_wall_load_fraction) a("side_wall_load_fraction", *r.side_wall_load_fraction);
   if (r.loaded_area_ratio) a("loaded_area_ratio", *r.loaded_area_ratio);
   if (r.membrane_lateral_force_ratio) a("membrane_lateral_force_ratio", *r.membrane_lateral_force_ratio);
+  if (r.membrane_plate_vertical_force_ratio)
+    a("membrane_plate_vertical_force_ratio", *r.membrane_plate_vertical_force_ratio);
   a.count("plate_elements", static_cast<std::int64_t>(r.plate_elements));
   a.count("base_elements", static_cast<std::int64_t>(r.base_elements));
   if (r.consolidated_specimen) a.specimen("consolidated_", *r.consolidated_specimen);

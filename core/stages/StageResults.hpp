@@ -42,6 +42,7 @@ struct LiquefactionResult {
 
 struct TorsionShearResult {
   double time = 0;  // s
+  double start_kinetic_energy_ratio = 0;  // the bed's settling measure at the stage's start (at most 1e-5)
   std::optional<ConsolidationResult> consolidation;  // absent when the cycles never started
   LiquefactionResult liquefaction;
   double specimen_height = 0;  // m, base to the plate level
@@ -49,6 +50,8 @@ struct TorsionShearResult {
   std::optional<double> side_wall_load_fraction;       // membrane sides: of Pc the y stops took
   std::optional<double> loaded_area_ratio;             // membrane sides: sum(pi r^2) of types 3/4 over the side area
   std::optional<double> membrane_lateral_force_ratio;  // membrane sides in water: its y force over (Pc - u) A
+  // Membrane sides in water: its vertical force on the plate's grains over sigma_v A (left out of sigma_v).
+  std::optional<double> membrane_plate_vertical_force_ratio;
   // Membrane sides: how far in the sides moved [m], over the stage and over the cycles alone.
   struct SideTravel {
     double median_envelope = 0;            // the columns' median outer extent (ConfiningPressure)

@@ -40,6 +40,14 @@ double kinetic_energy(const ParticleArrays& p) {
   return e;
 }
 
+double settling_measure(const Simulation& sim) {
+  const ParticleArrays& p = sim.particles();
+  const double g = sim.gravity().norm();
+  double lift = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) lift += p.mass[i] * g * 2 * p.radius[i];
+  return lift > 0 ? kinetic_energy(p) / lift : 0.0;
+}
+
 double bed_porosity(const Simulation& sim, double base_z) {
   const ParticleArrays& p = sim.particles();
   const Vec3 size = sim.domain().size();

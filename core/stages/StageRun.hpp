@@ -70,6 +70,10 @@ double run_stage_steps(StageRun& run, StageRecorder& recorder, double duration, 
 
 // The series every stage can record.
 double kinetic_energy(const ParticleArrays& p);
+// Kinetic energy over the energy of lifting every grain by its diameter, KE / sum(m |g| 2 r): a
+// dimensionless measure of motion that does not depend on the number or size of grains, the one
+// the settling criterion (SettlingCriterion) compares with its kinetic_energy_ratio.
+double settling_measure(const Simulation& sim);
 double bed_porosity(const Simulation& sim, double base_z);
 
 }  // namespace liqdem

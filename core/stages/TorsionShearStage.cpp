@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
+#include <stdexcept>
 #include <utility>
 
 #include "core/boundaries/ConfiningPressure.hpp"
@@ -29,11 +31,36 @@ double specimen_pore_pressure(const PoreWaterGrid& grid, int cap) {
   return volume > 0 ? sum / volume : 0.0;
 }
 
+// The stage types its base and plate from the bed it is handed. A bed still falling (packed too
+// briefly, in water most of all) makes a plate of its top grains that sinks into the cloud under
+// sigma_v, squeezing grains up past it and the membrane in through whole cells. So the start must
+// meet the packing's own criterion of rest, the settling criterion's default kinetic-energy ratio.
+double require_bed_at_rest(const Simulation& sim, const std::string& stage) {
+  const double ratio = settling_measure(sim), limit = SettlingCriterion{}.kinetic_energy_ratio;
+  if (ratio <= limit) return ratio;
+  const ParticleArrays& p = sim.particles();
+  double speed = 0, fall = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    speed += p.velocity[i].norm();
+    fall += p.velocity[i].z();
+  }
+  const double n = static_cast<double>(p.size());
+  std::ostringstream msg;
+  msg << "stage '" << stage << "': the bed is still moving when the torsion stage starts: its kinetic-energy ratio "
+      << "KE / sum(m |g| 2 r) is " << ratio << ", above the limit " << limit
+      << " (the settling criterion's kinetic_energy_ratio); the grains' mean speed is " << speed / n
+      << " m/s, their mean vertical velocity " << fall / n
+      << " m/s. A plate typed from a moving bed sinks into it; pack until the bed settles "
+         "(end.settling on the packing stage, with an end.time long enough to reach it)";
+  throw std::invalid_argument(msg.str());
+}
+
 }  // namespace
 
 TorsionShearStage::TorsionShearStage(StageRun& run, const StageSpec& spec, const TorsionShearLoading& load)
     : run_(run),
       load_(load),
+      start_motion_(require_bed_at_rest(run.sim, spec.name)),
       specimen_(type_torsion_specimen(run.sim, run.water ? &run.water->grid().cells() : nullptr, load, spec.name)),
       area_(run.sim.domain().size().x() * run.sim.domain().size().y()),
       detector_(load.liquefaction),
@@ -125,9 +152,16 @@ std::optional<SpecimenState> TorsionShearStage::record_specimen_state(double cyc
   return state;
 }
 
+// The plate's member force less the membrane's on its grains: the grains' load on the plate.
+// The membrane's share moves the plate (it is the reciprocal of the water it sweeps round the
+// plate's flanks) but is no stress the specimen carries.
+Vec3 TorsionShearStage::plate_grain_load() const {
+  const Vec3 membrane = membrane_pressure_ ? membrane_pressure_->plate_force() : Vec3::Zero();
+  return run_.sim.groups()[plate_group_].member_force - membrane;
+}
+
 double TorsionShearStage::soil_vertical_stress() const {
-  const RigidGroup& g = run_.sim.groups()[plate_group_];
-  return (g.member_force.z() - plate_mass_ * run_.sim.gravity().z()) / area_;
+  return (plate_grain_load().z() - plate_mass_ * run_.sim.gravity().z()) / area_;
 }
 
 void TorsionShearStage::seal() {
@@ -213,8 +247,7 @@ void TorsionShearStage::start_cycles() {
 }
 
 void TorsionShearStage::measure() {
-  const RigidGroup& g = run_.sim.groups()[plate_group_];
-  tau_ = -g.member_force.x() / area_;
+  tau_ = -plate_grain_load().x() / area_;
   if (run_.water) {
     const double u = specimen_pore_pressure(run_.water->grid(), specimen_.cap);
     sigma_eff_ = load_.vertical_stress + load_step_rise(run_.sim.time()) - u;
@@ -239,6 +272,7 @@ void TorsionShearStage::measure_sides() {
     sides_.membrane_force += membrane_pressure_->lateral_force();
     const double u = specimen_pore_pressure(run_.water->grid(), specimen_.cap);
     sides_.net_pressure_force += (membrane_pressure_->cell_pressure() - u) * run_.water->grid().membrane()->side_area();
+    sides_.plate_membrane_force += membrane_pressure_->plate_force().z() / (load_.vertical_stress * area_);
   }
   ++sides_.steps;
 }
@@ -346,13 +380,17 @@ TorsionShearResult TorsionShearStage::finish(double ran) {
     for (std::size_t c : reservoir_) run_.water->grid().clear_prescribed_pressure(c);
   }
   r.time = ran;
+  r.start_kinetic_energy_ratio = start_motion_;
   r.consolidation = consolidation_;
   r.liquefaction = detector_.result();
   r.specimen_height = specimen_.specimen_height;
   if (sides_.steps > 0) {
     r.side_wall_load_fraction = sides_.stops / sides_.steps;
     r.loaded_area_ratio = sides_.loaded_area / sides_.steps;
-    if (membrane_pressure_) r.membrane_lateral_force_ratio = sides_.membrane_force / sides_.net_pressure_force;
+    if (membrane_pressure_) {
+      r.membrane_lateral_force_ratio = sides_.membrane_force / sides_.net_pressure_force;
+      r.membrane_plate_vertical_force_ratio = sides_.plate_membrane_force / sides_.steps;
+    }
   }
   r.plate_elements = specimen_.typed.plate.size();
   r.base_elements = specimen_.typed.base.size();

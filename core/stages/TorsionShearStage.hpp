@@ -26,7 +26,8 @@ class MembranePressure;
 // elements are typed (1 base, fixed; 2 loading plate; 3/4 outermost on each y side), the y walls
 // give way to Fc = Pc pi r^2 on types 3/4, the plate carries the vertical stress, the specimen
 // consolidates under it, and then the plate imposes the cyclic shear: a displacement history
-// (strain control) or a force history (stress control, by cyclic stress ratio).
+// (strain control) or a force history (stress control, by cyclic stress ratio). The bed must be
+// at rest when the stage starts (the settling criterion's kinetic-energy ratio), or it is refused.
 class TorsionShearStage {
  public:
   TorsionShearStage(StageRun& run, const StageSpec& spec, const TorsionShearLoading& loading);
@@ -38,6 +39,7 @@ class TorsionShearStage {
   TorsionShearResult finish(double ran);
 
  private:
+  Vec3 plate_grain_load() const;
   double soil_vertical_stress() const;
   // The consolidation's end: the specimen sealed (in water) and sigma_v0 taken; the cycles start
   // then, or after the B check's load step.
@@ -54,6 +56,7 @@ class TorsionShearStage {
 
   StageRun& run_;
   const TorsionShearLoading& load_;
+  double start_motion_;  // the bed's settling measure when handed to the stage, checked before typing
   TorsionSpecimen specimen_;
   std::optional<SideWallFriction> wall_friction_;  // restores the walls' friction with the stage
   double area_;  // m^2, the plate's (the domain's x-y)
@@ -72,7 +75,7 @@ class TorsionShearStage {
   std::vector<std::size_t> side_walls_;  // the y walls (stops with membrane sides)
   // Sums over the cycles' steps (measure_sides).
   struct SideLoads {
-    double stops = 0, loaded_area = 0, membrane_force = 0, net_pressure_force = 0;
+    double stops = 0, loaded_area = 0, membrane_force = 0, net_pressure_force = 0, plate_membrane_force = 0;
     long steps = 0;
   } sides_;
   // How far in the sides are, by each measure of TorsionShearResult::SideTravel [m]: at the

@@ -90,9 +90,9 @@ StabilityCell packing_cell(const std::string& name, double duration, const std::
   return cell;
 }
 
-// A packing cell named by the state it reaches: "packing to a formed bed" runs as long as the
-// stability specimen packs (kFormedBedTime: the 288 grains dropped from the lattice lie in a
-// bed 11 mm high, coordination number 4.6); a shorter one says how much of the packing it
+// A packing cell named by the state it reaches: "packing to a formed bed" runs kFormedBedTime (the
+// 288 grains dropped from the lattice lie in a bed 11 mm high, coordination number 4.6; the
+// stability specimen packs on until it settles, at 0.42 s); a shorter one says how much of the packing it
 // covers, since the grains are still falling and the bed has not formed.
 constexpr double kFormedBedTime = 0.3;
 StabilityCell packing_span_cell(const std::string& what, double duration, const std::function<void(json&)>& change) {
@@ -198,7 +198,8 @@ std::vector<StabilityCell> stability_cells(bool full) {
 }
 
 void pack_stability_specimen(const std::filesystem::path& result) {
-  json c = packing_case("stability_specimen", 0.3);
+  // Until settled (0.42 s): a torsion stage refuses a bed still moving.
+  json c = packing_case("stability_specimen", 0.6);
   c["stages"][0]["end"]["settling"] = {{"kinetic_energy_ratio", 1e-5}, {"min_time", 0.05}};
   RunOptions o;
   o.result_file = result;

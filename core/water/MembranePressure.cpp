@@ -16,13 +16,16 @@ void MembranePressure::set_cell_pressure(double pressure) {
 
 void MembranePressure::add_forces(StepContext& ctx) {
   lateral_force_ = 0;
+  plate_force_.setZero();
   const MembraneSurface* surface = grid_.membrane();
   if (!surface) return;
   ParticleArrays& p = ctx.particles;
   const double area = surface->tile_area(), inv_r = 1.0 / surface->bridge_radius();
   for (const MembraneSurface::Rest& t : surface->rests()) {
     const double load = (cell_pressure_ - grid_.pressure(t.cell)) * area;
-    p.force[t.grain] += load * Vec3(-t.dx * inv_r, t.in, -t.dz * inv_r);
+    const Vec3 f = load * Vec3(-t.dx * inv_r, t.in, -t.dz * inv_r);
+    p.force[t.grain] += f;
+    if (p.type[t.grain] == ParticleType::LoadingPlate) plate_force_ += f;
     lateral_force_ += load;
   }
 }

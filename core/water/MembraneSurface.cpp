@@ -45,9 +45,6 @@ void MembraneSurface::drape(const ParticleArrays& particles) {
 
 namespace {
 
-// The membrane rests on the specimen's own grains, not on the base's or the plate's.
-bool carries_membrane(ParticleType type) { return type != ParticleType::Base && type != ParticleType::LoadingPlate; }
-
 // floor(x) as an int for |x| < 2^31, without the library call.
 int floor_to_int(double x) {
   const int i = static_cast<int>(x);
@@ -131,7 +128,6 @@ std::vector<double> MembraneSurface::grain_surface(const ParticleArrays& p) cons
   std::vector<double> first(2 * tiles, std::numeric_limits<double>::infinity());
   for (int s = 0; s < 2; ++s)
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if (!carries_membrane(p.type[i])) continue;
       const double e = outer_depth(p, i, s), r2 = p.radius[i] * p.radius[i];
       const auto [gx, gz] = tile_coordinates(p, i);
       for_tiles_near(gx, gz, [&](std::size_t t, double d2) {
@@ -177,7 +173,6 @@ void MembraneSurface::drape_side(const ParticleArrays& p, int side) {
     });
   };
   for (const std::size_t i : last_winners_) {
-    if (!carries_membrane(p.type[i])) continue;
     const auto [gx, gz] = tile_coordinates(p, i);
     offer(i, outer_depth(p, i, side), gx, gz);
   }
@@ -191,7 +186,7 @@ void MembraneSurface::drape_side(const ParticleArrays& p, int side) {
       deepest = std::max(deepest, b);
     }
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (offered_[i] || !carries_membrane(p.type[i])) continue;
+    if (offered_[i]) continue;
     const double e = outer_depth(p, i, side);
     if (e > deepest) continue;  // deeper than every tile's best: the cheap test first
     const auto [gx, gz] = tile_coordinates(p, i);

@@ -15,6 +15,14 @@
 // the grid's y boundary (sum of a^2 times the depth inside the cell's y range), and the pore
 // volume is what is left: h^3 - solid - outside. MembranePressure pushes each winning grain with
 // (Pc - u) dV_outside / dx_i, the reciprocal of the volume its motion sweeps.
+// The surface rests on every grain, the base's and the loading plate's too, as a laboratory
+// membrane is sealed over the pedestal's and the cap's sides. The cells' solid counts every
+// grain; a surface draped over the specimen's grains alone bridged behind the plate's grains in
+// the row below the cap plane (and the base's in the lowest row), and their solid between it and
+// the boundary was counted twice, as solid and as water outside. Along each tile's line the
+// surface is outside every grain it rests over (d^2 / (2 R) <= r - sqrt(r^2 - d^2) for R >= r);
+// what a grain still has outside it lies off the tiles' lines, where the flat prism of a tile
+// cuts a sphere's cap, the tiling's own error.
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -40,7 +48,7 @@ class MembraneSurface {
   // grid); median_radius sets the tile, largest_diameter the bridging radius and reach.
   MembraneSurface(const CellGrid& grid, int top_plane, double median_radius, double largest_diameter);
 
-  // The surface at the particles' positions (base and plate grains excluded) and the volume outside
+  // The surface at the particles' positions (every grain, base and plate too) and the volume outside
   // it per cell. A tile no grain is within reach of keeps its last height and rests on none.
   void drape(const ParticleArrays& particles);
 
@@ -60,10 +68,10 @@ class MembraneSurface {
 
   // The grains' own outer surface, seen along each tile's line (parallel to y through the tile's
   // centre): the depth in from the side's boundary of the first sphere the line meets,
-  // e_i + r_i - sqrt(r_i^2 - d_it^2) (base and plate grains excluded). It uses neither the
+  // e_i + r_i - sqrt(r_i^2 - d_it^2), over the grains the surface rests on. It uses neither the
   // bridging radius nor the drape's winners, so its change is an independent measure of how far
   // the side moved in. Per tile, both sides (the y = lo side's first, x fastest); infinity where
-  // the line meets no grain (below the lowest free grains, above the highest).
+  // the line meets no grain.
   std::vector<double> grain_surface(const ParticleArrays& particles) const;
   // Tiles resting on no grain at the last drape.
   std::size_t unsupported_tiles() const { return static_cast<std::size_t>(2 * nx_ * nz_) - rests_.size(); }

@@ -187,8 +187,7 @@ TEST(RunCase, AnExplicitWaterStepOverAGivenIntervalIsRefusedBeforeTheRun) {
 // displacement (shear stress and strain are positively correlated), and the effective vertical
 // stress before the cycles is the applied vertical stress.
 TEST(RunCase, StrainControlledTorsionImposesItsStrainHistory) {
-  nlohmann::json c = test_case("torsion_constant_volume_small.json");
-  c["stages"][0]["end"] = {{"time", 0.12}};
+  nlohmann::json c = test_case("torsion_constant_volume_small.json");  // packed until settled (0.24 s)
   c["stages"][1]["control"]["cycles"] = 1;
   c["stages"][1]["plate_level"] = 0.7;
   RunOptions o;
@@ -225,7 +224,7 @@ TEST(RunCase, StrainControlledTorsionImposesItsStrainHistory) {
 
 // The settling criterion ends the consolidation at the first window (consolidation_time / 20)
 // after the load ramp (its first half) over which the plate's strain rate stays below it; the
-// cycles then run in full. The 288-element bed packed here settles under 20 kPa within one
+// cycles then run in full. The 288-element bed packed here (until settled, 0.24 s) settles under 20 kPa within one
 // window at 1e-2 1/s, while no window of a vibrating plate gets below 1e-12 1/s, so that one
 // consolidates for the whole time.
 TEST(RunCase, ConsolidationEndsOnceThePlateSettles) {
@@ -233,7 +232,6 @@ TEST(RunCase, ConsolidationEndsOnceThePlateSettles) {
   nlohmann::json shear = pack["stages"][1];
   shear.erase("consolidation_creep_strain");  // the rate alone here (the creep: consolidation_windows_test)
   pack["stages"] = nlohmann::json::array({pack["stages"][0]});
-  pack["stages"][0]["end"] = {{"time", 0.12}};
   RunOptions o;
   o.result_file = scratch("settle_pack.h5");
   run_case(pack, o);
@@ -261,6 +259,43 @@ TEST(RunCase, ConsolidationEndsOnceThePlateSettles) {
   EXPECT_GE(settled, 0.05 + 0.005 - 1e-6);
   EXPECT_LT(settled, 0.1 - 0.005);
   EXPECT_NEAR(consolidation(1e-12), 0.1, 1e-4);
+}
+
+// A torsion stage types its plate from the bed it is handed, so a bed still falling is refused
+// before the stage runs, against the settling criterion's kinetic-energy ratio (1e-5), with the
+// limit and the measured value in the message (docs/liquefaction.md: a wet bed packed for 0.1 s,
+// still falling at 0.18 m/s, let its plate sink into it and the membrane through a cell). The
+// test's wet strip packed for 0.01 s has fallen about g t^2 / 2 = 0.5 mm and moves at about
+// g t = 0.1 m/s, a ratio of about v^2 / (2 g 2 r) = 0.25; packed until it settles it starts, and
+// its result reports the ratio it started at, below the limit.
+TEST(RunCase, ATorsionStageRefusesABedStillInMotion) {
+  nlohmann::json falling = test_case("torsion_small.json");
+  falling["stages"][0]["end"] = {{"time", 0.01}};
+  falling["stages"][1]["control"]["cycles"] = 1;
+  RunOptions o;
+  o.result_file = scratch("falling.h5");
+  try {
+    run_case(falling, o);
+    ADD_FAILURE() << "a torsion stage started on a falling bed";
+  } catch (const std::exception& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("stage 'shear': the bed is still moving"), std::string::npos) << m;
+    EXPECT_NE(m.find("above the limit 1e-05"), std::string::npos) << m;
+    EXPECT_NE(m.find("kinetic-energy ratio KE / sum(m |g| 2 r) is 0."), std::string::npos) << m;
+  }
+
+  nlohmann::json settled = test_case("torsion_small.json");
+  settled["stages"][1]["consolidation_time"] = 0.005;
+  settled["stages"][1]["control"]["cycles"] = 1;
+  settled["stages"][1]["control"]["frequency"] = 200;
+  o.result_file = scratch("settled.h5");
+  run_case(settled, o);
+  const auto d = ResultReader(o.result_file).diagnostics();
+  EXPECT_EQ(std::get<std::int64_t>(d.at("pack/settled")), 1);
+  const double ratio = std::get<double>(d.at("shear/start_kinetic_energy_ratio"));
+  std::printf("settled start: kinetic-energy ratio %.3g\n", ratio);
+  EXPECT_GT(ratio, 0.0);
+  EXPECT_LE(ratio, 1e-5);
 }
 
 }  // namespace

@@ -127,8 +127,10 @@ TEST(ReferenceBoundaries, NullTestMembrane) {
   const ResultReader r(f);
   const double stops = number(r, "shear/side_wall_load_fraction");
   std::printf("null, membrane: max |ru| %.4f; stops %.4f of Pc; loaded area %.3f; membrane force over (Pc - u) A "
-              "%.4f; tiles on no grain %.4f, lines meeting no grain %ld\n",
+              "%.4f; the membrane's vertical force on the plate over sigma_v A %.3g; start kinetic-energy ratio %.3g; "
+              "tiles on no grain %.4f, lines meeting no grain %ld\n",
               h.largest_abs, stops, number(r, "shear/loaded_area_ratio"), number(r, "shear/membrane_lateral_force_ratio"),
+              number(r, "shear/membrane_plate_vertical_force_ratio"), number(r, "shear/start_kinetic_energy_ratio"),
               number(r, "shear/membrane_unsupported_tile_fraction"),
               static_cast<long>(std::get<std::int64_t>(r.diagnostics().at("shear/grain_surface_missed_tiles"))));
   for (const char* over : {"", "cycles_"}) {
