@@ -225,8 +225,10 @@ TEST(RunCase, StrainControlledTorsionImposesItsStrainHistory) {
 // The settling criterion ends the consolidation at the first window (consolidation_time / 20)
 // after the load ramp (its first half) over which the plate's strain rate stays below it; the
 // cycles then run in full. The 288-element bed packed here (until settled, 0.24 s) settles under 20 kPa within one
-// window at 1e-2 1/s, while no window of a vibrating plate gets below 1e-12 1/s, so that one
-// consolidates for the whole time.
+// window at 1e-2 1/s, while no window gets below 1e-30 1/s (a plate displacement of 5e-35 m over a
+// window, below the round-off of its integrated travel), so that one consolidates for the whole
+// time. (1e-12 1/s, which the plate on a bed packed for 0.12 s never reached, the plate on the
+// settled bed reaches at 0.09 s.)
 TEST(RunCase, ConsolidationEndsOnceThePlateSettles) {
   nlohmann::json pack = test_case("torsion_constant_volume_small.json");
   nlohmann::json shear = pack["stages"][1];
@@ -258,7 +260,7 @@ TEST(RunCase, ConsolidationEndsOnceThePlateSettles) {
   const double settled = consolidation(1e-2);
   EXPECT_GE(settled, 0.05 + 0.005 - 1e-6);
   EXPECT_LT(settled, 0.1 - 0.005);
-  EXPECT_NEAR(consolidation(1e-12), 0.1, 1e-4);
+  EXPECT_NEAR(consolidation(1e-30), 0.1, 1e-4);
 }
 
 // A torsion stage types its plate from the bed it is handed, so a bed still falling is refused
