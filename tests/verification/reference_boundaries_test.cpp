@@ -119,7 +119,11 @@ fs::path run(const nlohmann::json& c, const std::string& name) {
 // Measured (session 9, 48 min at a load of 14-19): max |ru| 0.0054, stops 0.0096 of Pc; since
 // the stage's start membrane 45.9 and grain surface 32.0 micrometres, over the cycles 0.052 and
 // 0.388. Session 10 (23 min at a load of 7-10): max |ru| 0.0012, stops 0.0154 of Pc; since the
-// start 57.0 and 14.7 micrometres, over the cycles 0.0215 and 0.0094.
+// start 57.0 and 14.7 micrometres, over the cycles 0.0215 and 0.0094. Session 11 (branch
+// membrane-plate: the packing run until settled, 0.72 s, the membrane draped over the base's and
+// the plate's grains too; 24.5 min at a load of 11-16): max |ru| 0.0014, stops 0.0022 of Pc;
+// since the start 47.3 and 7.41 micrometres, so the 10 micrometre floor fails (the settled
+// specimen squeezes in less); over the cycles 0.0146 and -0.368.
 TEST(ReferenceBoundaries, NullTestMembrane) {
   const nlohmann::json c = wet_shear(1e-6, 6);
   const fs::path f = run(c, "null_membrane");
