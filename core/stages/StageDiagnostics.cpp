@@ -44,6 +44,8 @@ void add(StageAttributes& a, const TorsionShearResult& r) {
     a("consolidation_end_strain_rate_per_s", r.consolidation->end_strain_rate);
     if (r.consolidation->end_creep_strain) a("consolidation_end_creep_strain", *r.consolidation->end_creep_strain);
     a("effective_vertical_stress_at_cycle_start_pa", r.consolidation->vertical_stress);
+    if (r.consolidation->grain_vertical_stress)
+      a("consolidation_grain_vertical_stress_pa", *r.consolidation->grain_vertical_stress);
   }
   auto travel = [&a](const std::string& prefix, const TorsionShearResult::SideTravel& t) {
     a(prefix + "side_envelope_inward_travel_m", t.median_envelope);

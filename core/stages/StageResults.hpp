@@ -31,6 +31,7 @@ struct ConsolidationResult {
   double end_strain_rate = 0;                // 1/s, the plate's settling rate at the end
   std::optional<double> end_creep_strain = {};  // the plate's strain over the last loading period
   double vertical_stress = 0;                // Pa, sigma'_v0 the cycles count ru from
+  std::optional<double> grain_vertical_stress = {};  // Pa, the plate's grain load over the last window
 };
 
 struct LiquefactionResult {

@@ -174,6 +174,7 @@ void TorsionShearStage::seal() {
     sigma0_ = consolidation_windows_.mean_stress().value_or(soil_vertical_stress());
   }
   ConsolidationResult c;
+  c.grain_vertical_stress = consolidation_windows_.mean_stress();
   if (run_.water) {
     // What is left of the consolidation's excess pressure is the back pressure the cycles start
     // from, as in a laboratory test: ru counts the rise above it.
@@ -333,7 +334,11 @@ bool TorsionShearStage::after_step(double) {
   plate_dz_ += g.velocity.z() * dt_;
   const double fraction = ramp_.fraction(sim.time());
   const double rise = load_step_rise(sim.time());
-  g.external_force.z() = -(fraction * load_.vertical_stress + rise) * area_;
+  // The ram takes off the membrane's push on the plate's spherical flanks (a cap's flanks are
+  // vertical, so a laboratory membrane puts no load on it), so the grains carry sigma_v; the
+  // push is the last step's, one step behind.
+  const Vec3 membrane_on_plate = membrane_pressure_ ? membrane_pressure_->plate_force() : Vec3::Zero();
+  g.external_force.z() = -(fraction * load_.vertical_stress + rise) * area_ - membrane_on_plate.z();
   if (membrane_pressure_)
     membrane_pressure_->set_cell_pressure(fraction * load_.confining_pressure + rise);
   else if (cell_pressure_)
@@ -343,7 +348,7 @@ bool TorsionShearStage::after_step(double) {
     control_->start_at(sim.time());
   if (!sealed_ && sim.time() >= control_->start()) seal();
   if (!control_->strain_controlled() && cycling_)
-    sim.groups()[plate_group_].external_force.x() = control_->plate_force(sim.time(), area_);
+    g.external_force.x() = control_->plate_force(sim.time(), area_) - membrane_on_plate.x();
   measure();
   if (sealed_ && !cycling_) observe_load_step();
   if (cell_pressure_ && !sides_at_start_) sides_at_start_ = side_positions();

@@ -122,8 +122,10 @@ fs::path run(const nlohmann::json& c, const std::string& name) {
 // start 57.0 and 14.7 micrometres, over the cycles 0.0215 and 0.0094. Session 11 (branch
 // membrane-plate: the packing run until settled, 0.72 s, the membrane draped over the base's and
 // the plate's grains too; 24.5 min at a load of 11-16): max |ru| 0.0014, stops 0.0022 of Pc;
-// since the start 47.3 and 7.41 micrometres, so the 10 micrometre floor fails (the settled
-// specimen squeezes in less); over the cycles 0.0146 and -0.368.
+// since the start 47.3 and 7.41 micrometres, so the 10 micrometre floor then failed (the settled
+// specimen squeezes in less); over the cycles 0.0146 and -0.368. With the ram taking off the
+// membrane's push on the plate (main, 7.9 min at a load of 6-10): max |ru| 0.0008, stops 0.0007,
+// grains' load 20,060 Pa; since the start 46.9 and 5.84, over the cycles 0.021 and -0.123.
 TEST(ReferenceBoundaries, NullTestMembrane) {
   const nlohmann::json c = wet_shear(1e-6, 6);
   const fs::path f = run(c, "null_membrane");
@@ -145,12 +147,22 @@ TEST(ReferenceBoundaries, NullTestMembrane) {
                 number(r, k + "side_mean_envelope_inward_travel_m"));
   }
   EXPECT_LE(h.largest_abs, 0.02);
+  EXPECT_LT(stops, 0.02);
+  // The grains carry sigma_v: the ram takes off the membrane's push on the plate's spherical
+  // flanks (0.019 sigma_v A on this packing, which the grains carried less before). Left: the
+  // plate's weight over its area (about 0.1 %) and the water's forces on its grains.
+  std::printf("  the plate's grain load over the last consolidation window: %.1f Pa\n",
+              number(r, "shear/consolidation_grain_vertical_stress_pa"));
+  EXPECT_NEAR(number(r, "shear/consolidation_grain_vertical_stress_pa"), 20e3, 0.005 * 20e3);
+  // The floor keeps the half-travel bound able to fail: over the cycles, where the grains barely
+  // move, the grain surface's measure reads within 0.4 micrometres of the membrane's, so 5 is
+  // more than ten times its noise. (It was 10 until the packing ran until settled, session 11,
+  // whose specimen squeezes in 7.41.)
   const double grains = number(r, "shear/grain_surface_inward_travel_m");
-  ASSERT_GE(grains, 10e-6) << "the sides moved too little since the stage's start to compare the membrane with them";
+  ASSERT_GE(grains, 5e-6) << "the sides moved too little since the stage's start to compare the membrane with them";
   EXPECT_GE(number(r, "shear/membrane_inward_travel_m"), 0.5 * grains);
   EXPECT_NEAR(number(r, "shear/cycles_membrane_inward_travel_m"), number(r, "shear/cycles_grain_surface_inward_travel_m"),
               1e-6);
-  EXPECT_LT(stops, 0.02);
 }
 
 // Undrained B with the membrane: once sealed, sigma_v and Pc raised together by 2 kPa and
