@@ -53,8 +53,7 @@ else()
   # A few seconds of each fuzz target (and its saved crash inputs) in the default suite, from a
   # fixed seed; it builds them with clang-14 in build-fuzz/ (the script's folder, shared with its
   # other runs) first, and skips only if clang-14 is absent (docs/fuzzing.md).
-  # The result target stays out until libhdf5's overflow on a damaged compact attribute table
-  # (fuzz/open/result, docs/fuzzing.md) is bounded: from the seeds alone it finds that in seconds.
-  add_test(NAME fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --time 5 --seed 1 --only case,sweep,http)
+  # result_sealed (libhdf5 on crafted files, whose defects are open) runs only when named.
+  add_test(NAME fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --time 5 --seed 1 --only case,sweep,http,result)
   set_tests_properties(fuzz_short PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77 TIMEOUT 1800)
 endif()

@@ -18,6 +18,15 @@ target_link_libraries(liqdem_fuzz_http PRIVATE liqdem_service)
 liqdem_fuzz_target(liqdem_fuzz_result result_fuzz.cpp)
 target_link_libraries(liqdem_fuzz_result PRIVATE liqdem_core)
 
+# The same reader with libhdf5's checksum comparisons made to pass: what a crafted file whose
+# checksums were recomputed reaches (result_fuzz.cpp). The replacements must be in the
+# executable's dynamic symbol table to take libhdf5's calls.
+liqdem_fuzz_target(liqdem_fuzz_result_sealed result_fuzz.cpp)
+target_compile_definitions(liqdem_fuzz_result_sealed PRIVATE LIQDEM_FUZZ_SEALED)
+target_link_libraries(liqdem_fuzz_result_sealed PRIVATE liqdem_core)
+target_link_options(liqdem_fuzz_result_sealed PRIVATE
+  -Wl,--export-dynamic-symbol=H5F_get_checksums -Wl,--export-dynamic-symbol=H5_checksum_fletcher32)
+
 # Writes the HDF5 seed of liqdem_fuzz_result (a small result with every kind of group).
 add_executable(liqdem_fuzz_result_seed result_seed.cpp)
 target_link_libraries(liqdem_fuzz_result_seed PRIVATE liqdem_core)

@@ -10,6 +10,9 @@
 # suite's short run uses it: it checks the targets still run clean, and finds nothing by chance).
 # --nice is the niceness of the build and the fuzzing (default 10; a campaign given a core may run
 # nearer 0).
+# Targets: case, sweep, http, result (the default four) and result_sealed (the result reader with
+# libhdf5's checksum comparisons made to pass, as for a crafted file: docs/fuzzing.md; run only
+# when named, since the libhdf5 defects it reaches are open).
 # The corpus grows in DIR/corpus/<target> across runs; seeds come from examples/ and tests/.
 # A crash leaves its input in DIR/crashes/<target>/ and makes the script exit 1. Exits 77 (a
 # skip, for ctest) when clang-14 is not installed.
@@ -53,7 +56,7 @@ cmake -S . -B "$build" -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-
 binaries=()
 for target in "${targets[@]}"; do
   binaries+=("liqdem_fuzz_$target")
-  [[ $target == result ]] && binaries+=(liqdem_fuzz_result_seed)
+  [[ $target == result* ]] && binaries+=(liqdem_fuzz_result_seed)
 done
 nice -n "$niceness" cmake --build "$build" -j2 --target "${binaries[@]}" >"$build/build.log" 2>&1 \
   || { grep -m5 -A5 "error" "$build/build.log" || tail -50 "$build/build.log"; exit 1; }
@@ -137,7 +140,7 @@ for target in "${targets[@]}"; do
   # parallel jobs add, and re-executes the files it finds newer than its last read (at first,
   # the whole corpus); one process fuzzes a folder here (docs/fuzzing.md, measured).
   if ! nice -n "$niceness" "$binary" "${limit[@]}" -print_final_stats=1 -timeout=60 -rss_limit_mb=2048 -reload=0 \
-      -artifact_prefix="$crashes/" "$corpus" "$seeds/$target" >"$log" 2>&1; then
+      -artifact_prefix="$crashes/" "$corpus" "$seeds/${target%_sealed}" >"$log" 2>&1; then
     echo "fuzz: $target: FAILED, input saved in $crashes/:"
     grep -m1 -A30 -E "ERROR: |runtime error|deadly signal" "$log" || tail -30 "$log"
     status=1

@@ -1,5 +1,7 @@
 #include "core/output/Hdf5File.hpp"
 
+#include "core/output/Hdf5Superblock.hpp"
+
 #include <hdf5.h>
 
 #include <algorithm>
@@ -115,14 +117,59 @@ std::string shape_text(const std::vector<std::size_t>& dims) {
   return s + ")";
 }
 
-hid_t variable_string_type() {
+// A fixed-length UTF-8 string type of the text's length (at least 1, which HDF5 requires),
+// null-padded: stored in the object header or the dataset's checksummed chunk, not the global heap.
+hid_t fixed_string_type(std::size_t length) {
   const hid_t type = H5Tcopy(H5T_C_S1);
   if (type < 0) return type;
-  if (H5Tset_size(type, H5T_VARIABLE) < 0 || H5Tset_cset(type, H5T_CSET_UTF8) < 0) {
+  if (H5Tset_size(type, std::max<std::size_t>(length, 1)) < 0 ||
+      H5Tset_strpad(type, H5T_STR_NULLPAD) < 0 || H5Tset_cset(type, H5T_CSET_UTF8) < 0) {
     H5Tclose(type);
     return -1;
   }
   return type;
+}
+
+// The checksummed 1.10 format for everything this process creates (Hdf5File.hpp).
+hid_t checksummed_format_list() {
+  const hid_t list = H5Pcreate(H5P_FILE_ACCESS);
+  if (list >= 0 && H5Pset_libver_bounds(list, H5F_LIBVER_V110, H5F_LIBVER_V110) < 0) {
+    H5Pclose(list);
+    return -1;
+  }
+  return list;
+}
+
+// Whether this process holds the file open for writing: libhdf5 then shares that open file with
+// a reader, whose view is the writer's, not the bytes on disk (H5Fget_obj_ids lists the files
+// libhdf5 has open).
+bool open_for_writing_here(const std::filesystem::path& path) {
+  const ssize_t count = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE);
+  if (count <= 0) return false;
+  std::vector<hid_t> files(static_cast<std::size_t>(count));
+  const ssize_t listed = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_FILE, files.size(), files.data());
+  for (ssize_t i = 0; i < listed; ++i) {
+    unsigned intent = 0;
+    if (H5Fget_intent(files[i], &intent) < 0 || !(intent & H5F_ACC_RDWR)) continue;
+    std::string name(static_cast<std::size_t>(std::max<ssize_t>(H5Fget_name(files[i], nullptr, 0), 0)), '\0');
+    if (name.empty() || H5Fget_name(files[i], name.data(), name.size() + 1) < 0) continue;
+    std::error_code error;
+    if (std::filesystem::equivalent(name, path, error)) return true;
+  }
+  return false;
+}
+
+// Chunked storage whose every chunk carries a Fletcher32 checksum, verified by libhdf5 on read;
+// gzip_level > 0 shuffles and deflates first, so the checksum covers the stored bytes the
+// inflater is given.
+template <class Fail>
+void set_checksummed_chunks(hid_t create, const std::vector<hsize_t>& chunk, int gzip_level,
+                            Fail&& fail) {
+  if (H5Pset_chunk(create, static_cast<int>(chunk.size()), chunk.data()) < 0) fail("cannot set chunking");
+  if (gzip_level > 0 && (H5Pset_shuffle(create) < 0 ||
+                         H5Pset_deflate(create, static_cast<unsigned>(gzip_level)) < 0))
+    fail("cannot set gzip compression");
+  if (H5Pset_fletcher32(create) < 0) fail("cannot set the Fletcher32 checksum");
 }
 
 // Link creation that makes missing parent groups, so "/a/b/c" can be created in one call.
@@ -150,13 +197,17 @@ herr_t collect_attribute_name(hid_t, const char* name, const H5A_info_t*, void* 
 Hdf5File::Hdf5File(std::filesystem::path path, Access access) : path_(std::move(path)) {
   quiet_errors_on_this_thread();
   if (access == Access::Create) {
-    file_ = H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    Handle format(check(checksummed_format_list(), "cannot make a file access list", "/"), H5Pclose);
+    file_ = H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, format.get());
     if (file_ < 0) fail("cannot create the file", "/");
     return;
   }
   if (!std::filesystem::exists(path_)) fail("cannot open the file", "/", "no such file");
+  if (const auto refusal = superblock_refusal(path_, open_for_writing_here(path_)))
+    fail("cannot open the file", "/", *refusal);
+  Handle format(check(checksummed_format_list(), "cannot make a file access list", "/"), H5Pclose);
   file_ = H5Fopen(path_.c_str(), access == Access::ReadOnly ? H5F_ACC_RDONLY : H5F_ACC_RDWR,
-                  H5P_DEFAULT);
+                  format.get());
   if (file_ < 0) fail("cannot open the file", "/");
 }
 
@@ -259,23 +310,22 @@ void Hdf5File::write(const std::string& path, std::span<const T> values,
   if (gzip_level < 0 || gzip_level > 9)
     throw std::invalid_argument("HDF5 dataset '" + path + "': gzip level " +
                                 std::to_string(gzip_level) + " is outside 0..9");
+  if (dims.empty())
+    throw std::invalid_argument("HDF5 dataset '" + path +
+                                "': a scalar cannot be chunked, so it would carry no checksum; "
+                                "store it as an attribute");
   const auto shape = to_hsize(dims);
-  Handle space(dims.empty() ? H5Screate(H5S_SCALAR)
-                            : H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr),
-               H5Sclose);
+  Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose);
   check(space.get(), "cannot make a dataspace", path);
   Handle create(check(H5Pcreate(H5P_DATASET_CREATE), "cannot make a property list", path),
                 H5Pclose);
-  if (gzip_level > 0 && !dims.empty() && values.size() > 0) {
+  if (values.size() > 0) {  // an empty dataset stores no data, so nothing to check
     // Chunks of about 1 MiB along the first dimension, whole extent along the others.
     auto chunk = shape;
     const std::size_t row_bytes = sizeof(T) * values.size() / dims[0];
     chunk[0] = std::clamp<hsize_t>((std::size_t{1} << 20) / row_bytes, 1, shape[0]);
-    check(H5Pset_chunk(create.get(), static_cast<int>(chunk.size()), chunk.data()),
-          "cannot set chunking", path);
-    check(H5Pset_shuffle(create.get()), "cannot set the shuffle filter", path);
-    check(H5Pset_deflate(create.get(), static_cast<unsigned>(gzip_level)),
-          "cannot set gzip compression", path);
+    set_checksummed_chunks(create.get(), chunk, gzip_level,
+                           [&](const std::string& action) { fail(action, path); });
   }
   Handle links(check(intermediate_groups_list(), "cannot make a link list", path), H5Pclose);
   Handle dataset(H5Dcreate2(file_, path.c_str(), ElementType<T>::stored(), space.get(),
@@ -297,15 +347,21 @@ void Hdf5File::write(const std::string& path, const std::vector<Vec3>& values, i
 
 void Hdf5File::write_string(const std::string& path, const std::string& text) {
   quiet_errors_on_this_thread();
-  Handle type(check(variable_string_type(), "cannot make a string type", path), H5Tclose);
-  Handle space(check(H5Screate(H5S_SCALAR), "cannot make a dataspace", path), H5Sclose);
+  // One element, not a scalar, so that it can be chunked and carry its checksum.
+  Handle type(check(fixed_string_type(text.size()), "cannot make a string type", path), H5Tclose);
+  const hsize_t one = 1;
+  Handle space(check(H5Screate_simple(1, &one, nullptr), "cannot make a dataspace", path), H5Sclose);
+  Handle create(check(H5Pcreate(H5P_DATASET_CREATE), "cannot make a property list", path),
+                H5Pclose);
+  set_checksummed_chunks(create.get(), {1}, 0, [&](const std::string& action) { fail(action, path); });
   Handle links(check(intermediate_groups_list(), "cannot make a link list", path), H5Pclose);
   Handle dataset(H5Dcreate2(file_, path.c_str(), type.get(), space.get(), links.get(),
-                            H5P_DEFAULT, H5P_DEFAULT),
+                            create.get(), H5P_DEFAULT),
                  H5Dclose);
   check(dataset.get(), "cannot create dataset", path);
-  const char* data = text.c_str();
-  check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &data),
+  std::string stored = text;
+  stored.resize(std::max<std::size_t>(text.size(), 1), '\0');
+  check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, stored.data()),
         "cannot write string", path);
 }
 
@@ -354,6 +410,7 @@ std::vector<T> Hdf5File::read(const std::string& path) const {
     fail("cannot read as " + std::string(ElementType<T>::name), path,
          "the dataset holds " + describe_type(type.get()));
   std::vector<T> values(count);
+  if (count > 0) require_checksummed(dataset.get(), path);
   if (count > 0)
     check(H5Dread(dataset.get(), ElementType<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
                   values.data()),
@@ -380,15 +437,13 @@ std::string read_scalar_string(hid_t stored, hid_t space,
                                const std::function<herr_t(hid_t, void*)>& read_into, Fail&& fail) {
   if (H5Tget_class(stored) != H5T_STRING) fail("a string was expected, found " + describe_type(stored));
   if (H5Sget_simple_extent_npoints(space) != 1) fail("a single string was expected");
-  if (H5Tis_variable_str(stored) > 0) {
-    Handle memory(variable_string_type(), H5Tclose);
-    if (H5Tset_cset(memory.get(), H5Tget_cset(stored)) < 0) fail("");
-    char* data = nullptr;
-    if (read_into(memory.get(), &data) < 0) fail("");
-    std::string text = data ? data : "";
-    H5free_memory(data);
-    return text;
-  }
+  if (H5Tis_variable_str(stored) != 0)
+    fail("a variable-length string, which liqdem does not write: its bytes would live in the "
+         "global heap, which carries no checksum (edited with another tool?)");
+  // The type's size is the string's: a damaged or crafted file may claim gigabytes.
+  if (H5Tget_size(stored) > kLargestReadBytes)
+    fail("a string of " + std::to_string(H5Tget_size(stored)) + " bytes, over the reader's limit of " +
+         std::to_string(kLargestReadBytes >> 20) + " MiB (a damaged file?)");
   std::string text(H5Tget_size(stored), '\0');
   if (read_into(stored, text.data()) < 0) fail("");
   const bool space_padded = H5Tget_strpad(stored) == H5T_STR_SPACEPAD;
@@ -405,7 +460,7 @@ std::string Hdf5File::read_string(const std::string& path) const {
                  H5Dclose);
   Handle type(check(H5Dget_type(dataset.get()), "cannot read the type", path), H5Tclose);
   Handle space(check(H5Dget_space(dataset.get()), "cannot read the shape", path), H5Sclose);
-  if (H5Tis_variable_str(type.get()) > 0) check_dataset_string(dataset.get(), path);
+  require_checksummed(dataset.get(), path);
   return read_scalar_string(
       type.get(), space.get(),
       [&](hid_t memory, void* buffer) {
@@ -414,58 +469,22 @@ std::string Hdf5File::read_string(const std::string& path) const {
       [&](const std::string& reason) { fail("cannot read string", path, reason); });
 }
 
-StoredFileLayout Hdf5File::stored_layout(const std::string& object) const {
-  Handle create(check(H5Fget_create_plist(file_), "cannot read the file's layout", object), H5Pclose);
-  std::size_t address_bytes = 0, length_bytes = 0;
-  hsize_t user_block = 0;
-  check(H5Pget_sizes(create.get(), &address_bytes, &length_bytes), "cannot read the file's layout", object);
-  check(H5Pget_userblock(create.get(), &user_block), "cannot read the file's layout", object);
-  std::error_code error;
-  const auto size = std::filesystem::file_size(path_, error);
-  if (error) fail("cannot read the file's size", object, error.message());
-  if (address_bytes != 8 || length_bytes != 8)
-    fail("cannot check its stored string", object,
-         "addresses of " + std::to_string(address_bytes) + " and lengths of " +
-             std::to_string(length_bytes) + " bytes, where liqdem writes 8 and 8");
-  return {path_, size, user_block, 8, 8};
-}
-
-// A file this process also has open for writing (the daemon reads a running job's result) shares
-// libhdf5's metadata cache with the writer: libhdf5 reads what it built itself, and the bytes on
-// disk lag behind it, so the checks of the stored bytes do not apply.
-bool Hdf5File::written_by_this_process() const {
-  unsigned intent = 0;
-  return H5Fget_intent(file_, &intent) >= 0 && (intent & H5F_ACC_RDWR);
-}
-
-// The checks of Hdf5StoredString.hpp before libhdf5 reads a variable-length string. liqdem
-// writes a string dataset as a contiguous scalar, so its raw element lies at H5Dget_offset.
-void Hdf5File::check_dataset_string(std::int64_t dataset, const std::string& path) const {
-  if (written_by_this_process()) return;
+void Hdf5File::require_checksummed(std::int64_t dataset, const std::string& path) const {
   Handle create(check(H5Dget_create_plist(dataset), "cannot read the layout", path), H5Pclose);
-  if (H5Pget_layout(create.get()) != H5D_CONTIGUOUS)
-    fail("cannot read string", path, "a variable-length string not stored contiguously, as liqdem never writes one");
-  const haddr_t offset = H5Dget_offset(dataset);
-  if (offset == HADDR_UNDEF) fail("cannot read string", path, "it has no stored element (a damaged file?)");
-  try {
-    const auto layout = stored_layout(path);
-    check_stored_string(layout, stored_string_at(layout, offset));
-  } catch (const DamagedString& damaged) {
-    fail("cannot read string", path, damaged.what());
-  }
-}
-
-void Hdf5File::check_attribute_string(const std::string& object, const std::string& name) const {
-  if (written_by_this_process()) return;
-  const std::string where = object + "@" + name;
-  H5O_info_t info;
-  check(H5Oget_info_by_name2(file_, object.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT),
-        "cannot look up", object);
-  try {
-    const auto layout = stored_layout(where);
-    check_stored_string(layout, stored_attribute_string(layout, info.addr, name));
-  } catch (const DamagedString& damaged) {
-    fail("cannot read attribute", where, damaged.what());
+  // Filters apply to chunks only: a crafted file may list Fletcher32 beside another layout.
+  if (H5Pget_layout(create.get()) != H5D_CHUNKED)
+    fail("cannot read", path,
+         "its data are not stored in checksummed chunks, as liqdem writes every dataset with data "
+         "(written or edited by another tool?)");
+  unsigned flags = 0;
+  std::size_t values = 0;
+  unsigned filter_config = 0;
+  if (H5Pget_filter_by_id2(create.get(), H5Z_FILTER_FLETCHER32, &flags, &values, nullptr, 0,
+                           nullptr, &filter_config) < 0) {
+    H5Eclear2(H5E_DEFAULT);
+    fail("cannot read", path,
+         "its stored data carry no Fletcher32 checksum, which liqdem writes on every dataset "
+         "(written or edited by another tool?)");
   }
 }
 
@@ -489,12 +508,8 @@ void Hdf5File::create_extendible(const std::string& path, const ExtendibleLayout
                H5Sclose);
   Handle create(check(H5Pcreate(H5P_DATASET_CREATE), "cannot make a property list", path),
                 H5Pclose);
-  check(H5Pset_chunk(create.get(), rank, chunk.data()), "cannot set chunking", path);
-  if (layout.gzip_level > 0) {
-    check(H5Pset_shuffle(create.get()), "cannot set the shuffle filter", path);
-    check(H5Pset_deflate(create.get(), static_cast<unsigned>(layout.gzip_level)),
-          "cannot set gzip compression", path);
-  }
+  set_checksummed_chunks(create.get(), chunk, layout.gzip_level,
+                         [&](const std::string& action) { fail(action, path); });
   Handle links(check(intermediate_groups_list(), "cannot make a link list", path), H5Pclose);
   Handle dataset(H5Dcreate2(file_, path.c_str(), ElementType<T>::stored(), space.get(),
                             links.get(), create.get(), H5P_DEFAULT),
@@ -559,9 +574,11 @@ void Hdf5File::set_attribute(const std::string& object, const std::string& name,
   } else if (const auto* integer = std::get_if<std::int64_t>(&value)) {
     write_with(H5T_STD_I64LE, H5T_NATIVE_INT64, integer);
   } else {
-    Handle type(check(variable_string_type(), "cannot make a string type", where), H5Tclose);
-    const char* data = std::get<std::string>(value).c_str();
-    write_with(type.get(), type.get(), &data);
+    const auto& text = std::get<std::string>(value);
+    Handle type(check(fixed_string_type(text.size()), "cannot make a string type", where), H5Tclose);
+    std::string stored = text;
+    stored.resize(std::max<std::size_t>(text.size(), 1), '\0');
+    write_with(type.get(), type.get(), stored.data());
   }
 }
 
@@ -592,7 +609,6 @@ AttributeValue Hdf5File::attribute(const std::string& object, const std::string&
   Handle type(check(H5Aget_type(attribute.get()), "cannot read the type", where), H5Tclose);
   Handle space(check(H5Aget_space(attribute.get()), "cannot read the shape", where), H5Sclose);
   const auto type_class = H5Tget_class(type.get());
-  if (type_class == H5T_STRING && H5Tis_variable_str(type.get()) > 0) check_attribute_string(object, name);
   if (type_class == H5T_STRING)
     return read_scalar_string(
         type.get(), space.get(),

@@ -2,6 +2,11 @@
 // RAII access to one HDF5 file through the C API (HDF5 1.10). Every HDF5 failure becomes an
 // Hdf5Error naming the file, the object path and HDF5's own reason; HDF5's default printing of its
 // error stack to stderr is switched off on every thread that uses this class.
+// Files are written in the checksummed HDF5 1.10 format (superblock 3, object headers 2, chunk
+// indexes of 1.10) with a Fletcher32 checksum on every dataset's stored data and fixed-length
+// strings only (variable-length ones live in the global heap, which has no checksum). Reading
+// accepts only that: an existing file passes the superblock gate (Hdf5Superblock.hpp) before
+// libhdf5 opens it, and a dataset without Fletcher32 or a variable-length string is refused.
 #include <concepts>
 #include <cstdint>
 #include <filesystem>
@@ -12,7 +17,6 @@
 #include <vector>
 
 #include "core/geometry/Vec3.hpp"
-#include "core/output/Hdf5StoredString.hpp"
 
 namespace liqdem {
 
@@ -67,7 +71,7 @@ class Hdf5File {
     write<T>(path, std::span<const T>(values), {values.size()}, gzip_level);
   }
   void write(const std::string& path, const std::vector<Vec3>& values, int gzip_level = 0);  // N x 3
-  void write_string(const std::string& path, const std::string& text);  // scalar UTF-8 string
+  void write_string(const std::string& path, const std::string& text);  // one UTF-8 string
 
   std::vector<std::size_t> dims(const std::string& path) const;
   template <Hdf5Element T>
@@ -97,12 +101,8 @@ class Hdf5File {
   [[noreturn]] void fail(const std::string& action, const std::string& object,
                          const std::string& reason = {}) const;
   std::int64_t check(std::int64_t id, const std::string& action, const std::string& object) const;
-  // Refuse a variable-length string whose stored bytes would make libhdf5 allocate without
-  // bound, loop or overrun (Hdf5StoredString.hpp), before libhdf5 reads it.
-  void check_dataset_string(std::int64_t dataset, const std::string& path) const;
-  void check_attribute_string(const std::string& object, const std::string& name) const;
-  StoredFileLayout stored_layout(const std::string& object) const;
-  bool written_by_this_process() const;
+  // Refuses a dataset whose stored data carry no Fletcher32 checksum (libhdf5 verifies it on read).
+  void require_checksummed(std::int64_t dataset, const std::string& path) const;
 
   std::filesystem::path path_;
   std::int64_t file_ = -1;  // hid_t

@@ -64,7 +64,7 @@ ResultWriter::ResultWriter(std::filesystem::path file, ResultOptions options)
     : file_(std::move(file), Hdf5File::Access::Create), options_(options) {
   if (options_.series_chunk_rows == 0)
     throw std::invalid_argument("ResultOptions::series_chunk_rows must be at least 1");
-  file_.set_attribute("/", "layout", std::string("liqdem result 1 (docs/results.md)"));
+  file_.set_attribute("/", "layout", std::string("liqdem result 2 (docs/results.md)"));
 }
 
 ResultWriter::~ResultWriter() {

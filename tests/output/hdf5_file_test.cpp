@@ -3,12 +3,17 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <iterator>
 #include <limits>
 #include <thread>
 
+#include "core/output/Hdf5Superblock.hpp"
 #include "tests/output/ScratchDir.hpp"
 
 namespace liqdem {
@@ -133,12 +138,16 @@ TEST(Hdf5File, RefusesADatasetLargerThanItsLimitBeforeAllocatingIt) {
   ScratchDir dir;
   const auto file = dir / "huge.h5";
   {
-    const hid_t h5 = H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_libver_bounds(access, H5F_LIBVER_V110, H5F_LIBVER_V110);
+    const hid_t h5 = H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access);
+    H5Pclose(access);
     const hsize_t shape[1] = {hsize_t{1} << 30};
     const hsize_t chunk[1] = {1024};
     const hid_t space = H5Screate_simple(1, shape, nullptr);
     const hid_t create = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_chunk(create, 1, chunk);
+    H5Pset_fletcher32(create);
     const hid_t dataset =
         H5Dcreate2(h5, "/claims", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, create, H5P_DEFAULT);
     ASSERT_GE(dataset, 0);
@@ -154,135 +163,219 @@ TEST(Hdf5File, RefusesADatasetLargerThanItsLimitBeforeAllocatingIt) {
       << message;
 }
 
-// libhdf5 sizes a variable-length string's conversion buffer from the element's stored length
-// before reading it (fuzz/regressions/result/hdf5-shape-claims-gigabytes asked for 2 GB): a
-// stored length beyond the file is refused before H5Dread.
-TEST(Hdf5File, RefusesAStringWhoseStoredLengthExceedsTheFile) {
-  ScratchDir dir;
-  const auto file = dir / "string.h5";
-  {
-    Hdf5File out(file, Hdf5File::Access::Create);
-    out.write_string("/case", "{\"name\": \"x\"}");
-  }
-  EXPECT_EQ(Hdf5File(file, Hdf5File::Access::ReadOnly).read_string("/case"), "{\"name\": \"x\"}");
-  haddr_t offset = HADDR_UNDEF;
-  {
-    const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    const hid_t dataset = H5Dopen2(h5, "/case", H5P_DEFAULT);
-    offset = H5Dget_offset(dataset);
-    H5Dclose(dataset);
-    H5Fclose(h5);
-  }
-  ASSERT_NE(offset, HADDR_UNDEF);
-  {
-    std::fstream damage(file, std::ios::in | std::ios::out | std::ios::binary);
-    damage.seekp(static_cast<std::streamoff>(offset));
-    const unsigned char length[4] = {0x08, 0x00, 0x00, 0x7b};  // about 2 GB
-    damage.write(reinterpret_cast<const char*>(length), sizeof length);
-  }
-  const Hdf5File reader(file, Hdf5File::Access::ReadOnly);
-  const auto message = error_of([&] { reader.read_string("/case"); });
-  EXPECT_NE(message.find("/case"), std::string::npos) << message;
-  EXPECT_NE(message.find("exceeds the file's"), std::string::npos) << message;
-}
-
-// The offset of the first global heap collection's free-space object (index 0) in a file,
-// walking the collection as the format lays it out: "GCOL", version, reserved, size (8), then
-// objects of index (2), references (2), reserved (4), size (8) and data padded to 8 bytes.
-std::streamoff free_space_object(const std::filesystem::path& file) {
+// The file as it lies on disk.
+std::string bytes_of(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto collection = bytes.find("GCOL");
-  if (collection == std::string::npos) return -1;
-  const auto u64 = [&](std::size_t at) {
-    std::uint64_t v = 0;
-    for (int i = 7; i >= 0; --i) v = v << 8 | static_cast<unsigned char>(bytes[at + i]);
-    return v;
-  };
-  const std::size_t end = collection + u64(collection + 8);
-  for (std::size_t at = collection + 16; at + 16 <= end;) {
-    const unsigned index = static_cast<unsigned char>(bytes[at]) | static_cast<unsigned char>(bytes[at + 1]) << 8;
-    if (index == 0) return static_cast<std::streamoff>(at);
-    at += 16 + (u64(at + 8) + 7) / 8 * 8;
-  }
-  return -1;
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// libhdf5 1.10 loops forever on a global heap collection whose free-space object has size 0
-// (a fuzzed file hung H5Aread; fuzz/regressions/result/hdf5-heap-free-space-of-size-zero). The
-// reader walks the collection first and refuses it, for an attribute and for a dataset.
-TEST(Hdf5File, RefusesAStringWhoseGlobalHeapCollectionWouldMakeLibhdf5Loop) {
-  ScratchDir dir;
-  const auto file = dir / "heap.h5";
-  {
-    Hdf5File out(file, Hdf5File::Access::Create);
-    out.write_string("/case", "{}");
-    out.create_group("/series");
-    out.set_attribute("/series", "columns", std::string("time,energy"));
-  }
-  {
-    const Hdf5File intact(file, Hdf5File::Access::ReadOnly);
-    EXPECT_EQ(intact.attribute_string("/series", "columns"), "time,energy");
-    EXPECT_EQ(intact.read_string("/case"), "{}");
-  }
-  const auto free_space = free_space_object(file);
-  ASSERT_GT(free_space, 0);
-  {
-    std::fstream damage(file, std::ios::in | std::ios::out | std::ios::binary);
-    damage.seekp(free_space + 8);
-    const char zero_size[8] = {};
-    damage.write(zero_size, sizeof zero_size);
-  }
-  const Hdf5File reader(file, Hdf5File::Access::ReadOnly);
-  const auto attribute = error_of([&] { reader.attribute_string("/series", "columns"); });
-  EXPECT_NE(attribute.find("'/series@columns'"), std::string::npos) << attribute;
-  EXPECT_NE(attribute.find("is empty"), std::string::npos) << attribute;
-  const auto dataset = error_of([&] { reader.read_string("/case"); });
-  EXPECT_NE(dataset.find("'/case'"), std::string::npos) << dataset;
-  EXPECT_NE(dataset.find("is empty"), std::string::npos) << dataset;
+void overwrite(const std::filesystem::path& file, const std::string& bytes) {
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
 }
 
-// An attribute's stored length that disagrees with its heap object would have libhdf5 allocate
-// the length and copy the object into it; both directions are refused.
-TEST(Hdf5File, RefusesAnAttributeStringWhoseStoredLengthIsNotItsHeapObjects) {
+// A file of each kind of object the result writer makes: chunked, deflated, extendible and
+// empty datasets, a string dataset, attributes of each type.
+void write_small_file(const std::filesystem::path& file) {
+  Hdf5File out(file, Hdf5File::Access::Create);
+  out.write_string("/case", "{\"name\": \"small\"}");
+  out.write("/a/doubles", std::vector<double>{1.0, 2.0, 3.0});
+  out.write("/a/deflated", std::vector<double>(300, 0.5), 4);
+  out.write("/a/empty", std::vector<std::int32_t>{});
+  out.create_extendible<double>("/s/time", {0, 4, 4});
+  out.append<double>("/s/time", std::vector<double>{0.0, 0.1, 0.2, 0.3, 0.4});
+  out.set_attribute("/a", "units", std::string("m"));
+  out.set_attribute("/a", "scale", 2.5);
+  out.set_attribute("/a", "steps", std::int64_t{7});
+}
+
+// Everything write_small_file wrote, read back as one text, so that a changed value shows.
+std::string read_small_file(const std::filesystem::path& file) {
+  const Hdf5File in(file, Hdf5File::Access::ReadOnly);
+  std::ostringstream all;
+  all << in.read_string("/case") << '|' << in.attribute_string("/a", "units") << '|'
+      << in.attribute_double("/a", "scale") << '|' << in.attribute_int("/a", "steps") << '|'
+      << in.read<std::int32_t>("/a/empty").size();
+  for (const char* path : {"/a/doubles", "/a/deflated", "/s/time"})
+    for (const double v : in.read<double>(path)) all << '|' << v;
+  return all.str();
+}
+
+// Bob Jenkins' published value for lookup3 (lookup3.c, driver5), and libhdf5's own checksum of
+// the superblock it wrote.
+TEST(Hdf5File, MetadataChecksumIsLibhdf5sLookup3) {
+  const std::string text = "Four score and seven years ago";
+  EXPECT_EQ(hdf5_metadata_checksum(std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size())),
+            0x17770551u);
+  EXPECT_EQ(hdf5_metadata_checksum({}), 0xdeadbeefu);
   ScratchDir dir;
-  const auto file = dir / "length.h5";
-  const std::string units = "m/s^2 unique-marker";
-  {
-    Hdf5File out(file, Hdf5File::Access::Create);
-    out.create_group("/g");
-    out.set_attribute("/g", "units", units);
-  }
-  std::ifstream in(file, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // The attribute message's element (length, collection address, index) follows its name;
-  // the length is the first little-endian uint32 after "units" equal to the string's length.
-  std::size_t at = bytes.find(std::string("units\0", 6));
-  ASSERT_NE(at, std::string::npos);
-  const unsigned char length[4] = {static_cast<unsigned char>(units.size()), 0, 0, 0};
-  at = bytes.find(std::string(reinterpret_cast<const char*>(length), 4), at);
-  ASSERT_NE(at, std::string::npos);
-  for (const unsigned char claimed : {std::uint8_t{1}, std::uint8_t{200}}) {
-    {
-      std::fstream damage(file, std::ios::in | std::ios::out | std::ios::binary);
-      damage.seekp(static_cast<std::streamoff>(at));
-      damage.put(static_cast<char>(claimed));
+  write_small_file(dir / "small.h5");
+  const std::string bytes = bytes_of(dir / "small.h5");
+  ASSERT_GE(bytes.size(), 48u);
+  const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
+  const std::uint32_t stored = b[44] | b[45] << 8 | b[46] << 16 | static_cast<std::uint32_t>(b[47]) << 24;
+  EXPECT_EQ(hdf5_metadata_checksum(std::span(b, 44)), stored);
+}
+
+// What the writer stores is the checksummed format: superblock 3, version 2 object headers,
+// Fletcher32 on every dataset with data, fixed-length strings.
+TEST(Hdf5File, WritesTheChecksummedFormat) {
+  ScratchDir dir;
+  const auto file = dir / "small.h5";
+  write_small_file(file);
+  EXPECT_EQ(static_cast<int>(bytes_of(file)[8]), 3) << "superblock version";
+  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(h5, 0);
+  for (const char* path : {"/case", "/a/doubles", "/a/deflated", "/s/time"}) {
+    const hid_t dataset = H5Dopen2(h5, path, H5P_DEFAULT);
+    const hid_t create = H5Dget_create_plist(dataset);
+    unsigned flags = 0, config = 0;
+    std::size_t values = 0;
+    EXPECT_GE(H5Pget_filter_by_id2(create, H5Z_FILTER_FLETCHER32, &flags, &values, nullptr, 0,
+                                   nullptr, &config), 0)
+        << path << " has no Fletcher32";
+    H5O_info_t info;
+    H5Oget_info2(dataset, &info, H5O_INFO_HDR);
+    EXPECT_EQ(info.hdr.version, 2u) << path;
+    const hid_t type = H5Dget_type(dataset);
+    if (H5Tget_class(type) == H5T_STRING) {
+      EXPECT_EQ(H5Tis_variable_str(type), 0) << path;
     }
-    const Hdf5File reader(file, Hdf5File::Access::ReadOnly);
-    const auto message = error_of([&] { reader.attribute_string("/g", "units"); });
-    EXPECT_NE(message.find("'/g@units'"), std::string::npos) << message;
-    EXPECT_NE(message.find("stored length of " + std::to_string(claimed) +
-                           " bytes does not match its global heap object of " +
-                           std::to_string(units.size())),
+    H5Tclose(type);
+    H5Pclose(create);
+    H5Dclose(dataset);
+  }
+  const hid_t attribute = H5Aopen_by_name(h5, "/a", "units", H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t type = H5Aget_type(attribute);
+  EXPECT_EQ(H5Tis_variable_str(type), 0);
+  H5Tclose(type);
+  H5Aclose(attribute);
+  H5Fclose(h5);
+}
+
+// Accidental damage: a flipped byte anywhere in the file is refused with an Hdf5Error or, where
+// it falls on bytes nothing refers to, changes nothing read. It never changes a value silently.
+TEST(Hdf5File, AFlippedByteAnywhereIsRefusedOrHarmless) {
+  ScratchDir dir;
+  const auto file = dir / "small.h5";
+  write_small_file(file);
+  const std::string intact = bytes_of(file);
+  const std::string expected = read_small_file(file);
+  std::size_t refused = 0, harmless = 0;
+  for (std::size_t at = 0; at < intact.size(); at += 7) {
+    std::string damaged = intact;
+    damaged[at] = static_cast<char>(damaged[at] ^ 0x10);
+    overwrite(file, damaged);
+    try {
+      EXPECT_EQ(read_small_file(file), expected) << "byte " << at << " changed a value silently";
+      ++harmless;
+    } catch (const Hdf5Error& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, harmless) << refused << " refused, " << harmless << " harmless";
+}
+
+// Truncation (a partial copy, a full disk): refused before libhdf5 reads, naming both sizes.
+TEST(Hdf5File, RefusesATruncatedFile) {
+  ScratchDir dir;
+  const auto file = dir / "small.h5";
+  write_small_file(file);
+  const std::string intact = bytes_of(file);
+  for (const std::size_t kept : {intact.size() - 1, intact.size() / 2, std::size_t{100}}) {
+    overwrite(file, intact.substr(0, kept));
+    const auto message = error_of([&] { Hdf5File(file, Hdf5File::Access::ReadOnly); });
+    EXPECT_NE(message.find("truncated: the file has " + std::to_string(kept) +
+                           " bytes, its superblock records " + std::to_string(intact.size())),
               std::string::npos)
         << message;
   }
+  for (const std::size_t kept : {std::size_t{0}, std::size_t{8}, std::size_t{30}}) {
+    overwrite(file, intact.substr(0, kept));
+    const auto message = error_of([&] { Hdf5File(file, Hdf5File::Access::ReadOnly); });
+    EXPECT_NE(message.find(kept < 9 ? "no HDF5 signature" : "less than its superblock"), std::string::npos)
+        << kept << ": " << message;
+  }
+}
+
+// A run killed while writing leaves its file marked open for writing; the reader says so rather
+// than read a state that may be half written. The child writes and exits without closing.
+TEST(Hdf5File, RefusesAFileItsWriterDidNotClose) {
+  ScratchDir dir;
+  const auto file = dir / "killed.h5";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    Hdf5File out(file, Hdf5File::Access::Create);
+    out.write("/a/doubles", std::vector<double>{1.0, 2.0});
+    out.flush();
+    _exit(0);  // no destructor, no close: as a SIGKILL leaves it
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  const auto message = error_of([&] { Hdf5File(file, Hdf5File::Access::ReadOnly); });
+  EXPECT_NE(message.find("its writer has not closed it"), std::string::npos) << message;
+}
+
+// Files in HDF5's older formats, and objects liqdem does not write (a variable-length string in
+// the global heap, data without Fletcher32, a contiguous dataset), as another tool writes them.
+TEST(Hdf5File, RefusesWhatTheChecksummedFormatDoesNotCover) {
+  ScratchDir dir;
+  const auto old_format = dir / "old.h5";
+  {
+    const hid_t h5 = H5Fcreate(old_format.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    H5Fclose(h5);
+  }
+  const auto old = error_of([&] { Hdf5File(old_format, Hdf5File::Access::ReadOnly); });
+  EXPECT_NE(old.find("superblock is version 0"), std::string::npos) << old;
+  EXPECT_NE(old.find("run the case again"), std::string::npos) << old;
+
+  const auto foreign = dir / "foreign.h5";
+  {
+    const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_libver_bounds(access, H5F_LIBVER_V110, H5F_LIBVER_V110);
+    const hid_t h5 = H5Fcreate(foreign.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access);
+    const hsize_t three = 3;
+    const hid_t space = H5Screate_simple(1, &three, nullptr);
+    const double values[3] = {1, 2, 3};
+    const hid_t contiguous = H5Dcreate2(h5, "/contiguous", H5T_IEEE_F64LE, space, H5P_DEFAULT,
+                                        H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(contiguous, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values);
+    const hid_t create = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(create, 1, &three);
+    const hid_t unchecked = H5Dcreate2(h5, "/unchecked", H5T_IEEE_F64LE, space, H5P_DEFAULT,
+                                       create, H5P_DEFAULT);
+    H5Dwrite(unchecked, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values);
+    const hid_t text = H5Tcopy(H5T_C_S1);
+    H5Tset_size(text, H5T_VARIABLE);
+    const hid_t scalar = H5Screate(H5S_SCALAR);
+    const hid_t attribute = H5Acreate2(h5, "note", text, scalar, H5P_DEFAULT, H5P_DEFAULT);
+    const char* note = "edited";
+    H5Awrite(attribute, text, &note);
+    for (const hid_t id : {attribute}) H5Aclose(id);
+    for (const hid_t id : {contiguous, unchecked}) H5Dclose(id);
+    for (const hid_t id : {space, scalar}) H5Sclose(id);
+    H5Tclose(text);
+    H5Pclose(create);
+    H5Pclose(access);
+    H5Fclose(h5);
+  }
+  const Hdf5File in(foreign, Hdf5File::Access::ReadOnly);
+  const auto contiguous = error_of([&] { (void)in.read<double>("/contiguous"); });
+  EXPECT_NE(contiguous.find("not stored in checksummed chunks"), std::string::npos) << contiguous;
+  const auto unchecked = error_of([&] { (void)in.read<double>("/unchecked"); });
+  EXPECT_NE(unchecked.find("carry no Fletcher32 checksum"), std::string::npos) << unchecked;
+  const auto vlen = error_of([&] { (void)in.attribute_string("/", "note"); });
+  EXPECT_NE(vlen.find("'/@note'"), std::string::npos) << vlen;
+  EXPECT_NE(vlen.find("a variable-length string, which liqdem does not write"), std::string::npos)
+      << vlen;
 }
 
 // The daemon reads a running job's result while its writer holds the file open: libhdf5 shares
-// the writer's metadata, which is not on disk yet, so the stored-bytes checks must not refuse it
-// (web_view_browser's live page answered 500 until they stood aside for such a file).
-TEST(Hdf5File, ReadsTheStringsOfAFileThisProcessIsStillWriting) {
+// the writer's open file, whose superblock on disk is marked open for writing and lags behind,
+// so the superblock gate must not refuse it (web_view_browser's live page).
+TEST(Hdf5File, ReadsAFileThisProcessIsStillWriting) {
   ScratchDir dir;
   const auto file = dir / "live.h5";
   Hdf5File writer(file, Hdf5File::Access::Create);

@@ -199,15 +199,20 @@ TEST(ResultFile, InconsistentStatesAreRefusedNamingTheField) {
   }
 }
 
-// The standard HDF5 tool reads the file: h5dump prints our layout and values.
-// Damaged files the result fuzzer found, through the production reader (glibc's malloc, no
-// sanitizer), read as the fuzz target reads them: each is an Hdf5Error naming the file. One asks
-// libhdf5 for about 5e18 bytes (a continuation chunk's length in the root object header), which
-// malloc refuses and libhdf5 reports; one has a global heap collection libhdf5 would loop on.
+// Damaged files the result fuzzer found, through the production reader, read as the fuzz target
+// reads them: each is an Hdf5Error naming the file and why. All seven are mutations of results in
+// the format liqdem wrote until 21 December 2026 (superblock version 0, no checksums), where they
+// made libhdf5 ask for exabytes, loop, overrun a compact attribute table under H5Aiterate2, ask
+// for 4 GiB converting a variable-length attribute and read past a contiguous snapshot; the
+// superblock gate now refuses each before libhdf5 parses it (docs/fuzzing.md says which measure
+// stops each kind of damage in the checksummed format).
 TEST(ResultFile, DamagedFilesFoundByTheFuzzerAreErrors) {
   const auto saved = std::filesystem::path(LIQDEM_SOURCE_DIR) / "fuzz/regressions/result";
-  for (const char* name : {"hdf5-continuation-length-exabytes", "hdf5-heap-free-space-of-size-zero",
-                           "hdf5-shape-claims-gigabytes"}) {
+  for (const char* name : {"hdf5-continuation-length-exabytes", "hdf5-damaged-object-header",
+                           "hdf5-heap-free-space-of-size-zero", "hdf5-shape-claims-gigabytes",
+                           "hdf5-compact-attribute-table-overflow",
+                           "hdf5-vlen-attribute-conversion-4-gib",
+                           "hdf5-dataset-read-past-sieve-buffer"}) {
     std::string message = "no Hdf5Error";
     try {
       const ResultReader reader(saved / name);
@@ -221,9 +226,12 @@ TEST(ResultFile, DamagedFilesFoundByTheFuzzerAreErrors) {
       message = e.what();
     }
     EXPECT_NE(message.find((saved / name).string()), std::string::npos) << name << ": " << message;
+    EXPECT_NE(message.find("cannot open the file: its HDF5 superblock is version 0"), std::string::npos)
+        << name << ": " << message;
   }
 }
 
+// The standard HDF5 tool reads the file: h5dump prints our layout and values.
 TEST(ResultFile, ReadableByH5dump) {
   if (std::system("command -v h5dump > /dev/null 2>&1") != 0) GTEST_SKIP() << "h5dump not installed";
   ScratchDir dir;
