@@ -261,6 +261,7 @@ TEST(Hdf5File, AFlippedByteAnywhereIsRefusedOrHarmless) {
   const std::string intact = bytes_of(file);
   const std::string expected = read_small_file(file);
   std::size_t refused = 0, harmless = 0;
+  bool metadata_checksum = false, data_checksum = false;  // libhdf5's own refusals among them
   for (std::size_t at = 0; at < intact.size(); at += 7) {
     std::string damaged = intact;
     damaged[at] = static_cast<char>(damaged[at] ^ 0x10);
@@ -269,11 +270,16 @@ TEST(Hdf5File, AFlippedByteAnywhereIsRefusedOrHarmless) {
       EXPECT_EQ(read_small_file(file), expected) << "byte " << at << " changed a value silently";
       ++harmless;
     } catch (const Hdf5Error& e) {
-      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      const std::string message = e.what();
+      EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+      metadata_checksum |= message.find("incorrect metadata checksum") != std::string::npos;
+      data_checksum |= message.find("data error detected by Fletcher32 checksum") != std::string::npos;
       ++refused;
     }
   }
   EXPECT_GT(refused, harmless) << refused << " refused, " << harmless << " harmless";
+  EXPECT_TRUE(metadata_checksum);
+  EXPECT_TRUE(data_checksum);
 }
 
 // Truncation (a partial copy, a full disk): refused before libhdf5 reads, naming both sizes.
