@@ -155,31 +155,40 @@ inline AxisPosition axis_position(const CellGrid& grid, int axis, double x) {
 
 void PoreWaterCoupling::stagger_face_gradients() {
   const CellGrid& grid = grid_.cells();
+  if (face_source_[0].empty()) {
+    // Which cell each slot copies depends on the grid alone: found once, then gathered each step.
+    for (int d = 0; d < 3; ++d) {
+      const int e1 = kAcross[d][0], e2 = kAcross[d][1];
+      const int along = 2 * grid.n[d], across1 = grid.n[e1] + 2, across2 = grid.n[e2] + 2;
+      across_stride_[d][0] = static_cast<std::size_t>(along);
+      across_stride_[d][1] = static_cast<std::size_t>(along) * across1;
+      // A padded centre index along an axis across: the ghost layers repeat the edge centre, or
+      // wrap on a periodic axis.
+      const auto centre = [&](int axis, int padded) {
+        const int n = grid.n[axis];
+        return grid.is_periodic(axis) ? detail::wrap_index(padded - 1, n) : std::clamp(padded - 1, 0, n - 1);
+      };
+      std::vector<std::size_t>& source = face_source_[d];
+      source.resize(across_stride_[d][1] * across2 / 2);
+      for (int k = 0; k < across2; ++k)
+        for (int j = 0; j < across1; ++j)
+          for (int m = 0; m < grid.n[d]; ++m) {
+            int ijk[3];
+            ijk[e1] = centre(e1, j);
+            ijk[e2] = centre(e2, k);
+            ijk[d] = m;
+            source[(2 * m + across_stride_[d][0] * j + across_stride_[d][1] * k) / 2] = grid.index(ijk[0], ijk[1], ijk[2]);
+          }
+    }
+  }
   for (int d = 0; d < 3; ++d) {
-    const int e1 = kAcross[d][0], e2 = kAcross[d][1];
-    const int along = 2 * grid.n[d], across1 = grid.n[e1] + 2, across2 = grid.n[e2] + 2;
-    across_stride_[d][0] = static_cast<std::size_t>(along);
-    across_stride_[d][1] = static_cast<std::size_t>(along) * across1;
+    const std::vector<std::size_t>& source = face_source_[d];
     std::vector<double>& f = face_gradient_[d];
-    f.resize(across_stride_[d][1] * across2);
-    // A padded centre index along an axis across: the ghost layers repeat the edge centre, or
-    // wrap on a periodic axis.
-    const auto centre = [&](int axis, int padded) {
-      const int n = grid.n[axis];
-      return grid.is_periodic(axis) ? detail::wrap_index(padded - 1, n) : std::clamp(padded - 1, 0, n - 1);
-    };
-    for (int k = 0; k < across2; ++k)
-      for (int j = 0; j < across1; ++j)
-        for (int m = 0; m < grid.n[d]; ++m) {
-          int ijk[3];
-          ijk[e1] = centre(e1, j);
-          ijk[e2] = centre(e2, k);
-          ijk[d] = m;
-          const std::size_t c = grid.index(ijk[0], ijk[1], ijk[2]);
-          double* cell = &f[2 * m + across_stride_[d][0] * j + across_stride_[d][1] * k];
-          cell[0] = low_[c][d];
-          cell[1] = high_[c][d];
-        }
+    f.resize(2 * source.size());
+    for (std::size_t s = 0; s < source.size(); ++s) {
+      f[2 * s] = low_[source[s]][d];
+      f[2 * s + 1] = high_[source[s]][d];
+    }
   }
 }
 

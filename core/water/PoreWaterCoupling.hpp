@@ -90,6 +90,7 @@ class PoreWaterCoupling : public StepModel {
   std::vector<Vec3> low_, high_;  // scratch: face pressure gradients per cell
   std::vector<double> face_gradient_[3];
   std::size_t across_stride_[3][2] = {};  // component d: step in face_gradient_[d] to the next centre along e1, e2
+  std::vector<std::size_t> face_source_[3];  // component d: the cell each low/high pair of face_gradient_[d] copies
   std::vector<double> factor_;    // scratch: seepage factor per cell
 };
 
