@@ -41,6 +41,19 @@ void WaterParameters::validate() const {
 // refactorises numerically, only when dt, k or any PV(t-1) changed. The values and their sums are
 // those the triplet assembly and Eigen's own ordering gave; the factorisation agrees to round-off
 // (its columns are now sorted, which the permuted copy's were not).
+// Eigen's LDL^T, with the multiply-adds of its numeric factorisation counted from the symbolic
+// analysis: sum over the columns of L of c (c + 1) / 2, c the column's off-diagonal nonzeros.
+struct CountedLdlt : Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> {
+  double factorisation_work() const {
+    double work = 0.0;
+    for (Eigen::Index j = 0; j < m_nonZerosPerCol.size(); ++j) {
+      const double c = m_nonZerosPerCol[j];
+      work += 0.5 * c * (c + 1.0) + 1.0;
+    }
+    return work;
+  }
+};
+
 struct PoreWaterGrid::ImplicitSolver {
   std::vector<std::ptrdiff_t> unknown;  // cell -> row, -1 for a prescribed cell
   std::vector<std::size_t> cell_of_row;
@@ -48,12 +61,16 @@ struct PoreWaterGrid::ImplicitSolver {
   Eigen::SparseMatrix<double> matrix;         // upper triangle of the ordered matrix
   std::vector<std::ptrdiff_t> diagonal_slot;  // row -> its diagonal in matrix's values
   std::vector<std::ptrdiff_t> face_slot;      // faces_ entry -> its off-diagonal, -1 if a side is prescribed
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt;
+  CountedLdlt ldlt;
+  double factorisation_work = 0.0;  // multiply-adds of one numeric factorisation
   bool factorised = false;
   double factor_dt = 0.0;
   std::vector<double> factor_conductance, factor_drained;
   std::vector<double> factor_storage;
   Eigen::VectorXd rhs, solution;  // in the ordered rows
+  // The conjugate gradient's matrix and work vectors, in the rows' own order.
+  std::vector<double> diagonal, off_diagonal;  // per row; per faces_ entry (-dt T)
+  std::vector<double> b, x, r, z, p, q;
 };
 
 PoreWaterGrid::PoreWaterGrid(const Domain& domain, double cell_size, const WaterParameters& parameters,
@@ -474,7 +491,88 @@ std::unique_ptr<PoreWaterGrid::ImplicitSolver> PoreWaterGrid::make_implicit_solv
       s->face_slot[e] = slot(std::min(s->ordered[ra], s->ordered[rb]), std::max(s->ordered[ra], s->ordered[rb]));
   }
   s->ldlt.analyzePattern(s->matrix);
+  s->factorisation_work = s->ldlt.factorisation_work();
   return s;
+}
+
+// Jacobi-preconditioned conjugate gradient on (D + dt K) P = b from the last pressures, for a
+// matrix whose condition bounds its iterations: with M = diag(A), A >= D and, K being a graph
+// Laplacian, A <= 2 M, so kappa(M^-1 A) <= 2 max(A_ii / D_ii), and CG reaches a relative
+// residual within a number of iterations that kappa and the starting residual bound (below).
+// Returns false (the direct solve then runs) when that bound's work is not below one numeric
+// factorisation's, or exceeds kMaxIterations, or the residual is not reached within it
+// (round-off). Every input is state a restart restores, so a continued run takes the same path
+// and the same iterations.
+bool PoreWaterGrid::iterate_implicit_step(ImplicitSolver& s, const std::vector<double>& storage, double dt) {
+  constexpr double kTolerance = 1e-12;  // ||b - A P||_2 <= kTolerance ||b||_2
+  constexpr int kMaxIterations = 1000;
+  const std::size_t rows = s.cell_of_row.size();
+  s.diagonal.assign(storage.begin(), storage.end());
+  s.off_diagonal.resize(faces_.size());
+  for (std::size_t e = 0; e < faces_.size(); ++e) {
+    const double T = dt * face_conductance_[e];
+    const std::ptrdiff_t ra = s.unknown[faces_[e].a], rb = s.unknown[faces_[e].b];
+    if (ra >= 0) s.diagonal[ra] += T;
+    if (rb >= 0) s.diagonal[rb] += T;
+    s.off_diagonal[e] = -T;
+  }
+  for (std::size_t e = 0; e < drained_faces_.size(); ++e) {
+    const std::ptrdiff_t r = s.unknown[drained_faces_[e].cell];
+    if (r >= 0) s.diagonal[r] += dt * drained_conductance_[e];
+  }
+  double kappa = 0.0;
+  for (std::size_t r = 0; r < rows; ++r) kappa = std::max(kappa, 2.0 * s.diagonal[r] / storage[r]);
+
+  const auto multiply = [&](const std::vector<double>& v, std::vector<double>& out) {
+    for (std::size_t r = 0; r < rows; ++r) out[r] = s.diagonal[r] * v[r];
+    for (std::size_t e = 0; e < faces_.size(); ++e) {
+      const std::ptrdiff_t ra = s.unknown[faces_[e].a], rb = s.unknown[faces_[e].b];
+      if (ra < 0 || rb < 0) continue;
+      out[ra] += s.off_diagonal[e] * v[rb];
+      out[rb] += s.off_diagonal[e] * v[ra];
+    }
+  };
+  const auto dot = [rows](const std::vector<double>& u, const std::vector<double>& v) {
+    double sum = 0.0;
+    for (std::size_t r = 0; r < rows; ++r) sum += u[r] * v[r];
+    return sum;
+  };
+  for (auto* v : {&s.x, &s.r, &s.z, &s.p, &s.q}) v->resize(rows);
+  for (std::size_t r = 0; r < rows; ++r) s.x[r] = pressure_[s.cell_of_row[r]];
+  multiply(s.x, s.q);
+  for (std::size_t r = 0; r < rows; ++r) s.r[r] = s.b[r] - s.q[r];
+  const double goal = kTolerance * kTolerance * dot(s.b, s.b);
+  double rr = dot(s.r, s.r);
+  if (rr <= goal) return true;
+  // From the last pressures the residual must shrink by sqrt(goal / rr); CG's error in the
+  // energy norm shrinks by 2 rho^k, rho = (sqrt(kappa) - 1) / (sqrt(kappa) + 1), and the
+  // residual's 2-norm by at most sqrt(kappa) times that.
+  const double root = std::sqrt(kappa);
+  const double bound = std::ceil(std::log(2.0 * root * std::sqrt(rr / goal)) / std::log((root + 1.0) / (root - 1.0)));
+  // An iteration's multiply-adds: the product (a diagonal per row, two per conducting face), three
+  // dot products, three updates and the preconditioner.
+  const double iteration_work = 8.0 * static_cast<double>(rows) + 2.0 * static_cast<double>(faces_.size());
+  if (!(bound <= kMaxIterations && bound * iteration_work < s.factorisation_work)) return false;
+  const int iterations = static_cast<int>(bound);
+  for (std::size_t r = 0; r < rows; ++r) s.p[r] = s.z[r] = s.r[r] / s.diagonal[r];
+  double rz = dot(s.r, s.z);
+  for (int it = 0; it < iterations; ++it) {
+    ++cg_iterations_;
+    multiply(s.p, s.q);
+    const double alpha = rz / dot(s.p, s.q);
+    for (std::size_t r = 0; r < rows; ++r) {
+      s.x[r] += alpha * s.p[r];
+      s.r[r] -= alpha * s.q[r];
+    }
+    rr = dot(s.r, s.r);
+    if (rr <= goal) return true;
+    for (std::size_t r = 0; r < rows; ++r) s.z[r] = s.r[r] / s.diagonal[r];
+    const double rz_next = dot(s.r, s.z);
+    const double beta = rz_next / rz;
+    rz = rz_next;
+    for (std::size_t r = 0; r < rows; ++r) s.p[r] = s.z[r] + beta * s.p[r];
+  }
+  return false;
 }
 
 void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt) {
@@ -487,53 +585,64 @@ void PoreWaterGrid::implicit_step(const std::vector<double>& old_pore, double dt
   std::vector<double>& storage = storage_;
   storage.resize(static_cast<std::size_t>(rows));
   for (std::ptrdiff_t r = 0; r < rows; ++r) storage[r] = old_pore[s.cell_of_row[r]] / Ew;
-  const bool same = s.factorised && s.factor_dt == dt && s.factor_conductance == face_conductance_ &&
-                    s.factor_drained == drained_conductance_ && s.factor_storage == storage;
-  if (!same) {
-    // The sums in the order the triplets were summed: storage, the faces, the drained faces.
-    double* value = s.matrix.valuePtr();
-    std::fill(value, value + s.matrix.nonZeros(), 0.0);
-    for (std::ptrdiff_t r = 0; r < rows; ++r) value[s.diagonal_slot[r]] = storage[r];
-    for (std::size_t e = 0; e < faces_.size(); ++e) {
-      const Face& f = faces_[e];
-      const double T = face_conductance_[e];
-      const std::ptrdiff_t ra = s.unknown[f.a], rb = s.unknown[f.b];
-      if (ra >= 0) value[s.diagonal_slot[ra]] += dt * T;
-      if (rb >= 0) value[s.diagonal_slot[rb]] += dt * T;
-      if (s.face_slot[e] >= 0) value[s.face_slot[e]] += -dt * T;
-    }
-    for (std::size_t e = 0; e < drained_faces_.size(); ++e) {
-      const std::ptrdiff_t r = s.unknown[drained_faces_[e].cell];
-      if (r >= 0) value[s.diagonal_slot[r]] += dt * drained_conductance_[e];
-    }
-    s.ldlt.factorize(s.matrix);
-    if (s.ldlt.info() != Eigen::Success)
-      throw std::runtime_error("implicit water update: the sparse LDL^T factorisation failed (matrix not positive definite)");
-    s.factorised = true;
-    s.factor_dt = dt;
-    s.factor_conductance = face_conductance_;
-    s.factor_drained = drained_conductance_;
-    s.factor_storage.swap(storage);
-  }
-
-  s.rhs.resize(rows);
+  // The right-hand side in the rows' order: D P(t-1) + (PV(t-1) - PV(t)) + dt Q + carried + dt K_b P_b.
+  s.b.resize(static_cast<std::size_t>(rows));
   for (std::ptrdiff_t r = 0; r < rows; ++r) {
     const std::size_t a = s.cell_of_row[r];
-    s.rhs[s.ordered[r]] = s.factor_storage[r] * pressure_[a] + (old_pore[a] - pore_[a]) + dt * inflow_[a] + carried_[a];
+    s.b[r] = storage[r] * pressure_[a] + (old_pore[a] - pore_[a]) + dt * inflow_[a] + carried_[a];
   }
   for (std::size_t e = 0; e < faces_.size(); ++e) {
     const Face& f = faces_[e];
     const std::ptrdiff_t ra = s.unknown[f.a], rb = s.unknown[f.b];
-    if (ra >= 0 && rb < 0) s.rhs[s.ordered[ra]] += dt * face_conductance_[e] * pressure_[f.b];
-    if (rb >= 0 && ra < 0) s.rhs[s.ordered[rb]] += dt * face_conductance_[e] * pressure_[f.a];
+    if (ra >= 0 && rb < 0) s.b[ra] += dt * face_conductance_[e] * pressure_[f.b];
+    if (rb >= 0 && ra < 0) s.b[rb] += dt * face_conductance_[e] * pressure_[f.a];
   }
-  s.solution = s.ldlt.solve(s.rhs);
+
+  const std::vector<double>* used_storage = &storage;
+  if (iterate_implicit_step(s, storage, dt)) {
+    ++iterated_steps_;
+  } else {
+    const bool same = s.factorised && s.factor_dt == dt && s.factor_conductance == face_conductance_ &&
+                      s.factor_drained == drained_conductance_ && s.factor_storage == storage;
+    if (!same) {
+      // The sums in the order the triplets were summed: storage, the faces, the drained faces.
+      double* value = s.matrix.valuePtr();
+      std::fill(value, value + s.matrix.nonZeros(), 0.0);
+      for (std::ptrdiff_t r = 0; r < rows; ++r) value[s.diagonal_slot[r]] = storage[r];
+      for (std::size_t e = 0; e < faces_.size(); ++e) {
+        const Face& f = faces_[e];
+        const double T = face_conductance_[e];
+        const std::ptrdiff_t ra = s.unknown[f.a], rb = s.unknown[f.b];
+        if (ra >= 0) value[s.diagonal_slot[ra]] += dt * T;
+        if (rb >= 0) value[s.diagonal_slot[rb]] += dt * T;
+        if (s.face_slot[e] >= 0) value[s.face_slot[e]] += -dt * T;
+      }
+      for (std::size_t e = 0; e < drained_faces_.size(); ++e) {
+        const std::ptrdiff_t r = s.unknown[drained_faces_[e].cell];
+        if (r >= 0) value[s.diagonal_slot[r]] += dt * drained_conductance_[e];
+      }
+      s.ldlt.factorize(s.matrix);
+      if (s.ldlt.info() != Eigen::Success)
+        throw std::runtime_error("implicit water update: the sparse LDL^T factorisation failed (matrix not positive definite)");
+      s.factorised = true;
+      s.factor_dt = dt;
+      s.factor_conductance = face_conductance_;
+      s.factor_drained = drained_conductance_;
+      s.factor_storage = storage;
+    }
+    s.rhs.resize(rows);
+    for (std::ptrdiff_t r = 0; r < rows; ++r) s.rhs[s.ordered[r]] = s.b[r];
+    s.solution = s.ldlt.solve(s.rhs);
+    s.x.resize(static_cast<std::size_t>(rows));
+    for (std::ptrdiff_t r = 0; r < rows; ++r) s.x[r] = s.solution[s.ordered[r]];
+    used_storage = &s.factor_storage;
+  }
 
   // Volume balance from the new pressures, independently of the solve.
   for (std::ptrdiff_t r = 0; r < rows; ++r) {
     const std::size_t a = s.cell_of_row[r];
-    const double p = s.solution[s.ordered[r]];
-    balance_.stored += s.factor_storage[r] * (p - pressure_[a]) + (pore_[a] - old_pore[a]);
+    const double p = s.x[r];
+    balance_.stored += (*used_storage)[r] * (p - pressure_[a]) + (pore_[a] - old_pore[a]);
     balance_.injected += dt * inflow_[a];
     pressure_[a] = p;
   }

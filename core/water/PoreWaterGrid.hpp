@@ -173,6 +173,10 @@ class PoreWaterGrid {
   const ParticleCellShares& particle_shares() const { return geometry_.shares; }
 
   const WaterVolumeBalance& balance() const { return balance_; }
+  // Implicit steps the conjugate gradient solved, and its iterations over them (the other
+  // implicit steps took the direct LDL^T).
+  long long iterated_implicit_steps() const { return iterated_steps_; }
+  long long conjugate_gradient_iterations() const { return cg_iterations_; }
   void reset_balance() { balance_ = {}; }
 
  private:
@@ -193,6 +197,9 @@ class PoreWaterGrid {
   void compute_carried_water(double dt);
   void explicit_step(const std::vector<double>& old_pore, double dt);
   void implicit_step(const std::vector<double>& old_pore, double dt);
+  // The implicit step's conjugate gradient, where the matrix's condition bounds it (see the .cpp);
+  // false: the direct solve is to run.
+  bool iterate_implicit_step(ImplicitSolver& s, const std::vector<double>& storage, double dt);
   std::unique_ptr<ImplicitSolver> make_implicit_solver() const;  // for the current faces and prescribed cells
   // Per-cell k from the current porosities and the faces' conductances from them.
   void update_conductances();
@@ -230,6 +237,7 @@ class PoreWaterGrid {
   std::vector<double> face_conductance_, drained_conductance_;
   std::unique_ptr<ImplicitSolver> solver_;
   std::vector<double> storage_;            // scratch for the implicit update: PV(t-1) / Ew per row
+  long long iterated_steps_ = 0, cg_iterations_ = 0;
   WaterVolumeBalance balance_;
 };
 

@@ -380,3 +380,44 @@ TEST(PoreWaterGrid, SealedPlaneLetsTheGrainsCarryTheirWaterAcross) {
   EXPECT_EQ(sealed, pressure_rise(false).first);
   EXPECT_GT(sealed, 1.5 * solid_only);
 }
+
+TEST(PoreWaterGrid, ImplicitStepOnALargeGridDecaysAModeAsBackwardEulerDoes) {
+  // A closed box of 16^3 empty cells: P = prod_d cos(pi (i_d + 1/2) / n) is an eigenvector of the
+  // cell-centred Laplacian with impermeable faces, K P = T sum_d (2 - 2 cos(pi / n)) P, so each
+  // backward Euler step multiplies it by exactly 1 / (1 + dt T / D sum_d (...)), D = PV / Ew.
+  // dt T / D = 1 (the torsion stage's water, docs/speed.md) lets the conjugate gradient bound its
+  // iterations below one factorisation's work: the solve must be the iterative one here. Its
+  // residual of 1e-12 of the right-hand side bounds each step's error by kappa 1e-12 |P|_2
+  // (kappa <= 2 (1 + 6 dt T / D) = 14), and no step amplifies an earlier error (the factor < 1).
+  const int n = 16;
+  const double h = 0.01, Ew = 1e6, gw = 9810.0;
+  const double D = h * h * h / Ew, T_over_k = h / gw;
+  const double dt = 1e-3, k = D / (dt * T_over_k);
+  PoreWaterGrid grid(box(Vec3(n * h, n * h, n * h)), h, water(Ew, k, gw));
+  grid.reset_pore_volume(ParticleArrays{});
+  const CellGrid& g = grid.cells();
+  std::vector<double> mode(g.cell_count());
+  for (std::size_t c = 0; c < g.cell_count(); ++c) {
+    const auto ijk = g.ijk(c);
+    mode[c] = 1e4 * std::cos(pi * (ijk[0] + 0.5) / n) * std::cos(pi * (ijk[1] + 0.5) / n) * std::cos(pi * (ijk[2] + 0.5) / n);
+    grid.set_pressure(c, mode[c]);
+  }
+  const double factor = 1.0 / (1.0 + dt * k * T_over_k / D * 3.0 * (2.0 - 2.0 * std::cos(pi / n)));
+  const int steps = 20;
+  for (int s = 0; s < steps; ++s) grid.advance(ParticleArrays{}, dt);
+  EXPECT_EQ(grid.iterated_implicit_steps(), steps);
+  EXPECT_GT(grid.conjugate_gradient_iterations(), 0);
+  const double decay = std::pow(factor, steps);
+  double worst = 0.0;
+  for (std::size_t c = 0; c < g.cell_count(); ++c) worst = std::max(worst, std::abs(grid.pressure(c) - decay * mode[c]));
+  std::printf("16^3 closed box, %d steps: decay %.6f, max |P - exact| %.2e Pa of 1e4, %lld CG iterations\n", steps, decay,
+              worst, grid.conjugate_gradient_iterations());
+  double norm = 0.0;
+  for (double m : mode) norm += m * m;
+  norm = std::sqrt(norm);
+  EXPECT_LT(worst, steps * 14.0 * 1e-12 * norm);
+  EXPECT_LT(worst, 1e-9 * 1e4);  // what it gives: far inside the bound
+  // Closed: the water stored is minus the sum of the residual, at most sqrt(cells) 1e-12 |b|_2 a
+  // step, |b|_2 <= D |P|_2.
+  EXPECT_LT(std::abs(grid.balance().residual()), steps * std::sqrt(double(g.cell_count())) * 1e-12 * D * norm);
+}
