@@ -499,9 +499,9 @@ std::unique_ptr<PoreWaterGrid::ImplicitSolver> PoreWaterGrid::make_implicit_solv
 // matrix whose condition bounds its iterations: with M = diag(A), A >= D and, K being a graph
 // Laplacian, A <= 2 M, so kappa(M^-1 A) <= 2 max(A_ii / D_ii), and CG reaches a relative
 // residual within a number of iterations that kappa and the starting residual bound (below).
-// Returns false (the direct solve then runs) when that bound's work is not below one numeric
-// factorisation's, or exceeds kMaxIterations, or the residual is not reached within it
-// (round-off). Every input is state a restart restores, so a continued run takes the same path
+// Returns false (the direct solve then runs) when the bound from a zero start costs no fewer
+// multiply-adds than one numeric factorisation, or the bound from the last pressures exceeds
+// kMaxIterations, or the residual is not reached within it (round-off). Every input is state a restart restores, so a continued run takes the same path
 // and the same iterations.
 bool PoreWaterGrid::iterate_implicit_step(ImplicitSolver& s, const std::vector<double>& storage, double dt) {
   constexpr double kTolerance = 1e-12;  // ||b - A P||_2 <= kTolerance ||b||_2
@@ -522,6 +522,19 @@ bool PoreWaterGrid::iterate_implicit_step(ImplicitSolver& s, const std::vector<d
   }
   double kappa = 0.0;
   for (std::size_t r = 0; r < rows; ++r) kappa = std::max(kappa, 2.0 * s.diagonal[r] / storage[r]);
+  // CG's error in the energy norm shrinks by 2 rho^k, rho = (sqrt(kappa) - 1) / (sqrt(kappa) + 1),
+  // and the residual's 2-norm by at most sqrt(kappa) times that: from a residual r0 it reaches
+  // the goal within ln(2 sqrt(kappa) |r0| / (tol |b|)) / ln(1 / rho) iterations.
+  const double root = std::sqrt(kappa);
+  const auto iterations_from = [&](double shrink) {
+    return std::ceil(std::log(2.0 * root * shrink) / std::log((root + 1.0) / (root - 1.0)));
+  };
+  // An iteration's multiply-adds: the product (a diagonal per row, two per conducting face), three
+  // dot products, three updates and the preconditioner. The choice takes the bound from |r0| =
+  // |b| (a start from zero), which kappa alone gives, so that a step the direct solve takes
+  // pays for no product.
+  const double iteration_work = 8.0 * static_cast<double>(rows) + 2.0 * static_cast<double>(faces_.size());
+  if (!(iterations_from(1.0 / kTolerance) * iteration_work < s.factorisation_work)) return false;
 
   const auto multiply = [&](const std::vector<double>& v, std::vector<double>& out) {
     for (std::size_t r = 0; r < rows; ++r) out[r] = s.diagonal[r] * v[r];
@@ -544,15 +557,9 @@ bool PoreWaterGrid::iterate_implicit_step(ImplicitSolver& s, const std::vector<d
   const double goal = kTolerance * kTolerance * dot(s.b, s.b);
   double rr = dot(s.r, s.r);
   if (rr <= goal) return true;
-  // From the last pressures the residual must shrink by sqrt(goal / rr); CG's error in the
-  // energy norm shrinks by 2 rho^k, rho = (sqrt(kappa) - 1) / (sqrt(kappa) + 1), and the
-  // residual's 2-norm by at most sqrt(kappa) times that.
-  const double root = std::sqrt(kappa);
-  const double bound = std::ceil(std::log(2.0 * root * std::sqrt(rr / goal)) / std::log((root + 1.0) / (root - 1.0)));
-  // An iteration's multiply-adds: the product (a diagonal per row, two per conducting face), three
-  // dot products, three updates and the preconditioner.
-  const double iteration_work = 8.0 * static_cast<double>(rows) + 2.0 * static_cast<double>(faces_.size());
-  if (!(bound <= kMaxIterations && bound * iteration_work < s.factorisation_work)) return false;
+  // From the last pressures the residual must shrink by sqrt(rr / goal).
+  const double bound = iterations_from(std::sqrt(rr / goal));
+  if (!(bound <= kMaxIterations)) return false;
   const int iterations = static_cast<int>(bound);
   for (std::size_t r = 0; r < rows; ++r) s.p[r] = s.z[r] = s.r[r] / s.diagonal[r];
   double rz = dot(s.r, s.z);
