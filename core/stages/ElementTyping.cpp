@@ -68,7 +68,8 @@ void require_plate_over_every_patch(const ParticleArrays& p, const Domain& d, co
   throw std::invalid_argument(context + ": the loading plate leaves " + std::to_string(bare) + " of " +
                               std::to_string(covered.size()) + " patches of the specimen's top uncovered (the first at x = " +
                               std::to_string(x) + " m, y = " + std::to_string(y) +
-                              " m); the membrane's cell pressure would squeeze the grains there up past the plate. "
+                              " m); the plate's load (and a membrane's cell pressure) would squeeze the grains under it "
+                              "up there. "
                               "Level the packing (the lattice across the whole width, or less friction while packing) "
                               "or lower plate_level");
 }

@@ -25,7 +25,7 @@ struct TypedElements {
 
 TypedElements assign_torsion_types(ParticleArrays& particles, const TorsionTyping& typing);
 
-// A membrane squeezes the specimen's top up wherever no plate lies over it, and a sloped packing
+// The plate's load (and a membrane) squeezes the specimen's top up wherever no plate lies over it, and a sloped packing
 // can leave a strip of its top below the plate level. Throws std::invalid_argument (context
 // first, then where) unless every patch of `patch` x `patch` of the domain's (x, y) holds a
 // plate element.

@@ -47,8 +47,9 @@ TorsionSpecimen type_torsion_specimen(Simulation& sim, const CellGrid* cells, co
     throw std::invalid_argument("stage '" + stage + "': only " + std::to_string(s.typed.plate.size()) +
                                 " elements lie above the plate level, too few to cover the specimen; "
                                 "lower plate_level (now " + std::to_string(load.plate_level) + ")");
-  if (load.sides == Sides::Membrane)
-    require_plate_over_every_patch(sim.particles(), d, s.typed.plate, 2 * d_max, "stage '" + stage + "'");
+  // Over a bare patch nothing holds the top down: between walls as with a membrane, the grains
+  // under the plate flow out into it and the plate sinks without the specimen compacting.
+  require_plate_over_every_patch(sim.particles(), d, s.typed.plate, 2 * d_max, "stage '" + stage + "'");
   s.plate_level = typing.plate_level;
   s.specimen_height = typing.plate_level - s.base_z;
   return s;
