@@ -7,18 +7,23 @@ hdf5-tools package), the table from DIR/table.json. Usage: cycle_table.py DIR [D
 import json
 import os
 import statistics
+import struct
 import subprocess
 import sys
 import tempfile
 
 
-def dataset(result, path):
-    """A float64 dataset of the result, read through h5dump's little-endian binary output."""
+def raw_dataset(result, path):
+    """A dataset of the result as h5dump's little-endian binary output (bytes)."""
     with tempfile.NamedTemporaryFile() as out:
         subprocess.run(["h5dump", "-d", path, "-b", "LE", "-o", out.name, result],
                        check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        data = out.read()
-    import struct
+        return out.read()
+
+
+def dataset(result, path):
+    """A float64 dataset of the result."""
+    data = raw_dataset(result, path)
     return list(struct.unpack("<%dd" % (len(data) // 8), data))
 
 
