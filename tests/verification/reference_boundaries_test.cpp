@@ -119,7 +119,11 @@ fs::path run(const nlohmann::json& c, const std::string& name) {
 // Measured (session 9, 48 min at a load of 14-19): max |ru| 0.0054, stops 0.0096 of Pc; since
 // the stage's start membrane 45.9 and grain surface 32.0 micrometres, over the cycles 0.052 and
 // 0.388. Session 10 (23 min at a load of 7-10): max |ru| 0.0012, stops 0.0154 of Pc; since the
-// start 57.0 and 14.7 micrometres, over the cycles 0.0215 and 0.0094.
+// start 57.0 and 14.7 micrometres, over the cycles 0.0215 and 0.0094. Session 11 (branch
+// membrane-plate: the packing run until settled, 0.72 s, the membrane draped over the base's and
+// the plate's grains too; 24.5 min at a load of 11-16): max |ru| 0.0014, stops 0.0022 of Pc;
+// since the start 47.3 and 7.41 micrometres, so the 10 micrometre floor fails (the settled
+// specimen squeezes in less); over the cycles 0.0146 and -0.368.
 TEST(ReferenceBoundaries, NullTestMembrane) {
   const nlohmann::json c = wet_shear(1e-6, 6);
   const fs::path f = run(c, "null_membrane");
@@ -127,8 +131,10 @@ TEST(ReferenceBoundaries, NullTestMembrane) {
   const ResultReader r(f);
   const double stops = number(r, "shear/side_wall_load_fraction");
   std::printf("null, membrane: max |ru| %.4f; stops %.4f of Pc; loaded area %.3f; membrane force over (Pc - u) A "
-              "%.4f; tiles on no grain %.4f, lines meeting no grain %ld\n",
+              "%.4f; the membrane's vertical force on the plate over sigma_v A %.3g; start kinetic-energy ratio %.3g; "
+              "tiles on no grain %.4f, lines meeting no grain %ld\n",
               h.largest_abs, stops, number(r, "shear/loaded_area_ratio"), number(r, "shear/membrane_lateral_force_ratio"),
+              number(r, "shear/membrane_plate_vertical_force_ratio"), number(r, "shear/start_kinetic_energy_ratio"),
               number(r, "shear/membrane_unsupported_tile_fraction"),
               static_cast<long>(std::get<std::int64_t>(r.diagnostics().at("shear/grain_surface_missed_tiles"))));
   for (const char* over : {"", "cycles_"}) {
