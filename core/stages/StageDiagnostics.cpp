@@ -82,6 +82,7 @@ void add(StageAttributes& a, const TorsionShearResult& r) {
   if (r.membrane_plate_vertical_force_ratio)
     a("membrane_plate_vertical_force_ratio", *r.membrane_plate_vertical_force_ratio);
   a.count("plate_elements", static_cast<std::int64_t>(r.plate_elements));
+  a("plate_weight_stress_pa", r.plate_weight_stress);
   a.count("base_elements", static_cast<std::int64_t>(r.base_elements));
   if (r.consolidated_specimen) a.specimen("consolidated_", *r.consolidated_specimen);
   if (r.final_specimen) a.specimen("final_", *r.final_specimen);

@@ -48,6 +48,7 @@ struct TorsionShearResult {
   LiquefactionResult liquefaction;
   double specimen_height = 0;  // m, base to the plate level
   std::size_t plate_elements = 0, base_elements = 0;
+  double plate_weight_stress = 0;  // Pa, the plate's weight over its area
   std::optional<double> side_wall_load_fraction;       // membrane sides: of Pc the y stops took
   std::optional<double> loaded_area_ratio;             // membrane sides: sum(pi r^2) of types 3/4 over the side area
   std::optional<double> membrane_lateral_force_ratio;  // membrane sides in water: its y force over (Pc - u) A

@@ -48,10 +48,12 @@ double require_bed_at_rest(const Simulation& sim, const std::string& stage) {
   std::ostringstream msg;
   msg << "stage '" << stage << "': the bed is still moving when the torsion stage starts: its kinetic-energy ratio "
       << "KE / sum(m |g| 2 r) is " << ratio << ", above the limit " << limit
-      << " (the settling criterion's kinetic_energy_ratio); the grains' mean speed is " << speed / n
-      << " m/s, their mean vertical velocity " << fall / n
-      << " m/s. A plate typed from a moving bed sinks into it; pack until the bed settles "
-         "(end.settling on the packing stage, with an end.time long enough to reach it)";
+      << " (the settling criterion's default kinetic_energy_ratio, fixed whatever the packing's own "
+         "end.settling asks); the grains' mean speed is "
+      << speed / n << " m/s, their mean vertical velocity " << fall / n
+      << " m/s. A plate typed from a moving bed sinks into it; pack until this limit is met (end.settling "
+         "on the packing stage with kinetic_energy_ratio at most "
+      << limit << " and an end.time long enough to reach it)";
   throw std::invalid_argument(msg.str());
 }
 
@@ -347,8 +349,8 @@ bool TorsionShearStage::after_step(double) {
       consolidation_windows_.observe(sim.time(), plate_dz_, soil_vertical_stress()))
     control_->start_at(sim.time());
   if (!sealed_ && sim.time() >= control_->start()) seal();
-  if (!control_->strain_controlled() && cycling_)
-    g.external_force.x() = control_->plate_force(sim.time(), area_) - membrane_on_plate.x();
+  if (!control_->strain_controlled())
+    g.external_force.x() = (cycling_ ? control_->plate_force(sim.time(), area_) : 0.0) - membrane_on_plate.x();
   measure();
   if (sealed_ && !cycling_) observe_load_step();
   if (cell_pressure_ && !sides_at_start_) sides_at_start_ = side_positions();
@@ -398,6 +400,7 @@ TorsionShearResult TorsionShearStage::finish(double ran) {
     }
   }
   r.plate_elements = specimen_.typed.plate.size();
+  r.plate_weight_stress = -plate_mass_ * run_.sim.gravity().z() / area_;
   r.base_elements = specimen_.typed.base.size();
   r.consolidated_specimen = consolidated_specimen_;
   if (load_step_ && cycling_) r.load_step = load_step_->result;

@@ -520,14 +520,20 @@ bool PoreWaterGrid::iterate_implicit_step(ImplicitSolver& s, const std::vector<d
     const std::ptrdiff_t r = s.unknown[drained_faces_[e].cell];
     if (r >= 0) s.diagonal[r] += dt * drained_conductance_[e];
   }
-  double kappa = 0.0;
-  for (std::size_t r = 0; r < rows; ++r) kappa = std::max(kappa, 2.0 * s.diagonal[r] / storage[r]);
+  double kappa = 0.0, m_lo = s.diagonal[0], m_hi = s.diagonal[0];
+  for (std::size_t r = 0; r < rows; ++r) {
+    kappa = std::max(kappa, 2.0 * s.diagonal[r] / storage[r]);
+    m_lo = std::min(m_lo, s.diagonal[r]);
+    m_hi = std::max(m_hi, s.diagonal[r]);
+  }
   // CG's error in the energy norm shrinks by 2 rho^k, rho = (sqrt(kappa) - 1) / (sqrt(kappa) + 1),
-  // and the residual's 2-norm by at most sqrt(kappa) times that: from a residual r0 it reaches
-  // the goal within ln(2 sqrt(kappa) |r0| / (tol |b|)) / ln(1 / rho) iterations.
-  const double root = std::sqrt(kappa);
+  // so the residual's M^-1-norm by at most sqrt(kappa) times that; between that norm and the
+  // 2-norm the tolerance is stated in lies sqrt(max M / min M) (a varying diagonal: the
+  // referee's 4-cell counterexample needs it). From a residual r0 the goal is reached within
+  // ln(2 sqrt(kappa max M / min M) |r0| / (tol |b|)) / ln(1 / rho) iterations.
+  const double root = std::sqrt(kappa), spread = std::sqrt(m_hi / m_lo);
   const auto iterations_from = [&](double shrink) {
-    return std::ceil(std::log(2.0 * root * shrink) / std::log((root + 1.0) / (root - 1.0)));
+    return std::ceil(std::log(2.0 * root * spread * shrink) / std::log((root + 1.0) / (root - 1.0)));
   };
   // An iteration's multiply-adds: the product (a diagonal per row, two per conducting face), three
   // dot products, three updates and the preconditioner. The choice takes the bound from |r0| =
@@ -554,10 +560,17 @@ bool PoreWaterGrid::iterate_implicit_step(ImplicitSolver& s, const std::vector<d
   for (std::size_t r = 0; r < rows; ++r) s.x[r] = pressure_[s.cell_of_row[r]];
   multiply(s.x, s.q);
   for (std::size_t r = 0; r < rows; ++r) s.r[r] = s.b[r] - s.q[r];
-  const double goal = kTolerance * kTolerance * dot(s.b, s.b);
+  const double bb = dot(s.b, s.b), goal = kTolerance * kTolerance * bb;
   double rr = dot(s.r, s.r);
   if (rr <= goal) return true;
-  // From the last pressures the residual must shrink by sqrt(rr / goal).
+  // A start worse than zero (the pressures moved far in one step) starts from zero, so the
+  // iterations never exceed the bound the choice was made on.
+  if (rr > bb) {
+    std::fill(s.x.begin(), s.x.end(), 0.0);
+    s.r = s.b;
+    rr = bb;
+  }
+  // The residual must shrink by sqrt(rr / goal).
   const double bound = iterations_from(std::sqrt(rr / goal));
   if (!(bound <= kMaxIterations)) return false;
   const int iterations = static_cast<int>(bound);
@@ -572,7 +585,14 @@ bool PoreWaterGrid::iterate_implicit_step(ImplicitSolver& s, const std::vector<d
       s.r[r] -= alpha * s.q[r];
     }
     rr = dot(s.r, s.r);
-    if (rr <= goal) return true;
+    if (rr <= goal) {
+      // The recursive residual drifts from b - A x in round-off: the true one must meet the goal
+      // too, or the direct solve runs.
+      multiply(s.x, s.q);
+      double true_rr = 0.0;
+      for (std::size_t r = 0; r < rows; ++r) true_rr += (s.b[r] - s.q[r]) * (s.b[r] - s.q[r]);
+      return true_rr <= goal;
+    }
     for (std::size_t r = 0; r < rows; ++r) s.z[r] = s.r[r] / s.diagonal[r];
     const double rz_next = dot(s.r, s.z);
     const double beta = rz_next / rz;

@@ -148,12 +148,14 @@ TEST(ReferenceBoundaries, NullTestMembrane) {
   }
   EXPECT_LE(h.largest_abs, 0.02);
   EXPECT_LT(stops, 0.02);
-  // The grains carry sigma_v: the ram takes off the membrane's push on the plate's spherical
-  // flanks (0.019 sigma_v A on this packing, which the grains carried less before). Left: the
-  // plate's weight over its area (about 0.1 %) and the water's forces on its grains.
-  std::printf("  the plate's grain load over the last consolidation window: %.1f Pa\n",
-              number(r, "shear/consolidation_grain_vertical_stress_pa"));
-  EXPECT_NEAR(number(r, "shear/consolidation_grain_vertical_stress_pa"), 20e3, 0.005 * 20e3);
+  // The grains carry sigma_v and the plate's weight: the ram takes off the membrane's push on the
+  // plate's spherical flanks (0.018 sigma_v A on this packing, which the grains carried less
+  // before). Left: the window's ringing and the water's forces on the plate's grains, 0.2 Pa
+  // measured; 0.1 % of sigma_v bounds them, a twentieth of the uncorrected shortfall.
+  const double weight = number(r, "shear/plate_weight_stress_pa");
+  std::printf("  the plate's grain load over the last consolidation window: %.1f Pa, its weight over its area %.1f Pa\n",
+              number(r, "shear/consolidation_grain_vertical_stress_pa"), weight);
+  EXPECT_NEAR(number(r, "shear/consolidation_grain_vertical_stress_pa"), 20e3 + weight, 1e-3 * 20e3);
   // The floor keeps the half-travel bound able to fail: over the cycles, where the grains barely
   // move, the grain surface's measure reads within 0.4 micrometres of the membrane's, so 5 is
   // more than ten times its noise. (It was 10 until the packing ran until settled, session 11,

@@ -387,8 +387,9 @@ TEST(PoreWaterGrid, ImplicitStepOnALargeGridDecaysAModeAsBackwardEulerDoes) {
   // backward Euler step multiplies it by exactly 1 / (1 + dt T / D sum_d (...)), D = PV / Ew.
   // dt T / D = 1 (the torsion stage's water, docs/speed.md) lets the conjugate gradient bound its
   // iterations below one factorisation's work: the solve must be the iterative one here. Its
-  // residual of 1e-12 of the right-hand side bounds each step's error by kappa 1e-12 |P|_2
-  // (kappa <= 2 (1 + 6 dt T / D) = 14), and no step amplifies an earlier error (the factor < 1).
+  // residual of 1e-12 of the right-hand side bounds each step's error by 1e-12 |b| / lambda_min(A)
+  // <= 1e-12 |P|_2 (closed and uniform: lambda_min(A) = D, the constant mode, and |b| <= D |P|),
+  // and with a uniform D no step amplifies an earlier error (A^-1 D is symmetric, norm below 1).
   const int n = 16;
   const double h = 0.01, Ew = 1e6, gw = 9810.0;
   const double D = h * h * h / Ew, T_over_k = h / gw;
@@ -415,8 +416,10 @@ TEST(PoreWaterGrid, ImplicitStepOnALargeGridDecaysAModeAsBackwardEulerDoes) {
   double norm = 0.0;
   for (double m : mode) norm += m * m;
   norm = std::sqrt(norm);
-  EXPECT_LT(worst, steps * 14.0 * 1e-12 * norm);
-  EXPECT_LT(worst, 1e-9 * 1e4);  // what it gives: far inside the bound
+  EXPECT_LT(worst, steps * 1e-12 * norm);
+  // What it gives (6e-10 Pa) with a margin of 16: a tolerance a hundred times looser (1e-10) gives
+  // 4.9e-8 Pa and fails (the referee's mutation).
+  EXPECT_LT(worst, 1e-8);
   // Closed: the water stored is minus the sum of the residual, at most sqrt(cells) 1e-12 |b|_2 a
   // step, |b|_2 <= D |P|_2.
   EXPECT_LT(std::abs(grid.balance().residual()), steps * std::sqrt(double(g.cell_count())) * 1e-12 * D * norm);
