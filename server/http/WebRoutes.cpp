@@ -2,6 +2,7 @@
 // routes that read a result for it (also while the job runs).
 #include <charconv>
 #include <fstream>
+#include <stdexcept>
 
 #include "server/http/ApiServer.hpp"
 #include "server/http/JsonResponses.hpp"
@@ -40,6 +41,14 @@ std::optional<std::filesystem::path> ApiServer::readable_result(const JobRecord&
   if (job.state != JobState::running) return result_file(job, response);
   auto file = results_.running_file(job.id);
   if (std::filesystem::exists(file)) return file;
+  // The run may have ended since the job was looked up: its file is published before the job's
+  // state says succeeded, so for a moment a running job's result is already the finished one.
+  try {
+    if (auto finished = results_.existing_result(job.id)) return finished;
+  } catch (const std::runtime_error& error) {
+    send_error(response, 403, error.what());
+    return std::nullopt;
+  }
   send_error(response, 409,
              "job " + std::to_string(job.id) + " is running and has not written its result yet");
   return std::nullopt;
@@ -76,9 +85,17 @@ void ApiServer::contents(const httplib::Request& request, httplib::Response& res
   const auto job = find_job(request, response);
   if (!job) return;
   const auto case_json = queue_.case_of(job->id).value_or(nlohmann::json());
+  // A running job's file is the one it writes or, for a moment as it ends, the one it published.
+  const auto running_file_exists = [&] {
+    if (std::filesystem::exists(results_.running_file(job->id))) return true;
+    try {
+      return results_.existing_result(job->id).has_value();
+    } catch (const std::runtime_error&) {
+      return true;  // readable_result answers with the refusal
+    }
+  };
   const bool has_file = job->state == JobState::succeeded ||
-                        (job->state == JobState::running &&
-                         std::filesystem::exists(results_.running_file(job->id)));
+                        (job->state == JobState::running && running_file_exists());
   if (!has_file) {
     send_json(response, 200,
               {{"case", case_json},

@@ -122,6 +122,15 @@ TEST_F(WebRoutes, ARunningJobIsReadFromTheFileItIsWriting) {
   EXPECT_EQ(get_json(*client_, base + "/particles?snapshot=1").status, 404);
   EXPECT_EQ(get_json(*client_, base + "/particles?snapshot=x").status, 400);
   EXPECT_EQ(get_json(*client_, base + "/particles?snapshot=-1").status, 400);
+  // A run that ends publishes its file before its job's state says succeeded: in that moment
+  // the views read the published file (a 409 there failed a fresh-clone CI).
+  const auto results = folder_.path() / "data" / "results";
+  std::filesystem::rename(results / "running" / (std::to_string(id) + ".h5"), results / (std::to_string(id) + ".h5"));
+  std::ofstream(results / (std::to_string(id) + ".h5")) << "published";
+  EXPECT_EQ(job_state(*client_, id), "running");
+  EXPECT_EQ(get_json(*client_, base + "/series?name=ru").body.at("file"), "published");
+  EXPECT_EQ(get_json(*client_, base + "/contents").body.at("file"), "published");
+  std::filesystem::remove(results / (std::to_string(id) + ".h5"));
   EXPECT_EQ(post_json(*client_, base + "/cancel", nlohmann::json::object()).status, 202);
   ASSERT_TRUE(wait_until([&] { return job_state(*client_, id) == "cancelled"; }));
   EXPECT_EQ(get_json(*client_, base + "/particles").status, 409);
