@@ -35,14 +35,8 @@ void WaterParameters::validate() const {
   require(std::isfinite(unit_weight) && unit_weight > 0.0, "unit_weight (gamma_w)", unit_weight, "a finite value > 0 N/m^3");
 }
 
-// Backward Euler on the free cells: (D + dt K) P(t) = D P(t-1) + (PV(t-1) - PV(t)) + dt (Q + K_b P_b),
-// D = PV(t-1)/Ew. The pattern is fixed per topology, so it is ordered (AMD), laid out and analysed
-// once: each step writes the values into their slots of the ordered upper triangle and
-// refactorises numerically, only when dt, k or any PV(t-1) changed. The values and their sums are
-// those the triplet assembly and Eigen's own ordering gave; the factorisation agrees to round-off
-// (its columns are now sorted, which the permuted copy's were not).
 // Eigen's LDL^T, with the multiply-adds of its numeric factorisation counted from the symbolic
-// analysis: sum over the columns of L of c (c + 1) / 2, c the column's off-diagonal nonzeros.
+// analysis: sum over the columns of L of c (c + 1) / 2 + 1, c the column's off-diagonal nonzeros.
 struct CountedLdlt : Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> {
   double factorisation_work() const {
     double work = 0.0;
@@ -54,6 +48,12 @@ struct CountedLdlt : Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::U
   }
 };
 
+// Backward Euler on the free cells: (D + dt K) P(t) = D P(t-1) + (PV(t-1) - PV(t)) + dt (Q + K_b P_b),
+// D = PV(t-1)/Ew. The pattern is fixed per topology, so it is ordered (AMD), laid out and analysed
+// once: each step writes the values into their slots of the ordered upper triangle and
+// refactorises numerically, only when dt, k or any PV(t-1) changed. The values and their sums are
+// those the triplet assembly and Eigen's own ordering gave; the factorisation agrees to round-off
+// (its columns are now sorted, which the permuted copy's were not).
 struct PoreWaterGrid::ImplicitSolver {
   std::vector<std::ptrdiff_t> unknown;  // cell -> row, -1 for a prescribed cell
   std::vector<std::size_t> cell_of_row;
@@ -557,11 +557,15 @@ bool PoreWaterGrid::iterate_implicit_step(ImplicitSolver& s, const std::vector<d
     return sum;
   };
   for (auto* v : {&s.x, &s.r, &s.z, &s.p, &s.q}) v->resize(rows);
+  // r = b - A x, and its squared 2-norm.
+  const auto true_residual = [&] {
+    multiply(s.x, s.q);
+    for (std::size_t r = 0; r < rows; ++r) s.r[r] = s.b[r] - s.q[r];
+    return dot(s.r, s.r);
+  };
   for (std::size_t r = 0; r < rows; ++r) s.x[r] = pressure_[s.cell_of_row[r]];
-  multiply(s.x, s.q);
-  for (std::size_t r = 0; r < rows; ++r) s.r[r] = s.b[r] - s.q[r];
   const double bb = dot(s.b, s.b), goal = kTolerance * kTolerance * bb;
-  double rr = dot(s.r, s.r);
+  double rr = true_residual();
   if (rr <= goal) return true;
   // A start worse than zero (the pressures moved far in one step) starts from zero, so the
   // iterations never exceed the bound the choice was made on.
@@ -585,14 +589,9 @@ bool PoreWaterGrid::iterate_implicit_step(ImplicitSolver& s, const std::vector<d
       s.r[r] -= alpha * s.q[r];
     }
     rr = dot(s.r, s.r);
-    if (rr <= goal) {
-      // The recursive residual drifts from b - A x in round-off: the true one must meet the goal
-      // too, or the direct solve runs.
-      multiply(s.x, s.q);
-      double true_rr = 0.0;
-      for (std::size_t r = 0; r < rows; ++r) true_rr += (s.b[r] - s.q[r]) * (s.b[r] - s.q[r]);
-      return true_rr <= goal;
-    }
+    // The recursive residual drifts from b - A x in round-off: the true one must meet the goal
+    // too, or the direct solve runs.
+    if (rr <= goal) return true_residual() <= goal;
     for (std::size_t r = 0; r < rows; ++r) s.z[r] = s.r[r] / s.diagonal[r];
     const double rz_next = dot(s.r, s.z);
     const double beta = rz_next / rz;
